@@ -1,0 +1,104 @@
+// glint/detail/ctmath.hpp — double-precision functions for constant evaluation only.
+//
+// Conventions
+//   - Everything here is constexpr and meant to run inside the compiler: it turns the real numbers a user writes
+//     (exponents, angles, colours) into fixed-point data and tables. Firmware must call these only in constant
+//     expressions (the public entry points that use them are consteval); the cross-build link check fails if any
+//     floating-point helper reaches an image.
+//   - Accuracy: relative error below 1e-14 over the ranges used (checked against <cmath> in test_ctmath).
+//   - Host tools may call them at run time (e.g. to build a specular table for a scene read from a file).
+#pragma once
+
+namespace glint::detail::ct {
+
+inline constexpr double ln2 = 0.693147180559945309417232121458176568;
+inline constexpr double pi = 3.14159265358979323846264338327950288;
+
+constexpr double abs(double x) { return x < 0 ? -x : x; }
+
+// ln(1 + u) for u > -1 via 2·atanh(u / (2 + u)); precise for small |u|, which the specular tables need
+// (they evaluate x^n at x = 1 - t with t down to 2^-30).
+constexpr double log1p(double u) {
+    // Bring 1 + u into [sqrt(1/2), sqrt(2)) by powers of two, tracking the exponent.
+    int k = 0;
+    double m = 1.0 + u;
+    if (m < 0.70710678118654752 || m > 1.41421356237309505) {
+        while (m >= 1.41421356237309505) { m *= 0.5; ++k; }
+        while (m < 0.70710678118654752) { m *= 2.0; --k; }
+        u = m - 1.0;
+    }
+    const double z = u / (2.0 + u);
+    const double z2 = z * z;
+    double term = z, sum = 0.0;
+    for (int i = 1; i < 60; i += 2) {
+        sum += term / i;
+        term *= z2;
+        if (abs(term) < 1e-30) break;
+    }
+    return 2.0 * sum + k * ln2;
+}
+
+constexpr double log(double x) { return log1p(x - 1.0); }
+
+constexpr double exp(double y) {
+    if (y < -745.0) return 0.0;
+    // y = k·ln2 + r with |r| <= ln2/2, then a Taylor series for e^r and an exact scaling by 2^k.
+    const double kf = y / ln2;
+    int k = static_cast<int>(kf < 0 ? kf - 0.5 : kf + 0.5);
+    const double r = y - k * ln2;
+    double term = 1.0, sum = 1.0;
+    for (int i = 1; i < 40; ++i) {
+        term *= r / i;
+        sum += term;
+        if (abs(term) < 1e-18) break;
+    }
+    while (k > 0) { sum *= 2.0; --k; }
+    while (k < 0) { sum *= 0.5; ++k; }
+    return sum;
+}
+
+// x^n for x >= 0, n > 0.
+constexpr double pow(double x, double n) {
+    if (x <= 0.0) return 0.0;
+    return exp(n * log(x));
+}
+
+// (1 - t)^n for 0 <= t <= 1 without cancelling 1 - t.
+constexpr double pow1m(double t, double n) {
+    if (t >= 1.0) return 0.0;
+    return exp(n * log1p(-t));
+}
+
+constexpr double sqrt(double x) {
+    if (x <= 0.0) return 0.0;
+    double y = x > 1.0 ? x : 1.0;
+    for (int i = 0; i < 200; ++i) {
+        const double next = 0.5 * (y + x / y);
+        if (next >= y) break;
+        y = next;
+    }
+    return y;
+}
+
+// cos of an angle in radians, |a| <= 2π is plenty for cut-off angles.
+constexpr double cos(double a) {
+    while (a > pi) a -= 2 * pi;
+    while (a < -pi) a += 2 * pi;
+    const double a2 = a * a;
+    double term = 1.0, sum = 1.0;
+    for (int i = 1; i < 40; ++i) {
+        term *= -a2 / ((2 * i - 1) * (2 * i));
+        sum += term;
+        if (abs(term) < 1e-20) break;
+    }
+    return sum;
+}
+
+constexpr double cos_degrees(double deg) {
+    // Exact at the angles where rounding matters most for a spotlight's cone.
+    if (deg == 0.0) return 1.0;
+    if (deg == 90.0) return 0.0;
+    return cos(deg * pi / 180.0);
+}
+
+}  // namespace glint::detail::ct

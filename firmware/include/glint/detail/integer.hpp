@@ -1,0 +1,79 @@
+// glint/detail/integer.hpp — integer helpers for the fixed-point core.
+//
+// Conventions
+//   - Pure integer arithmetic, freestanding: no library headers beyond <cstdint>, <type_traits>, <limits>.
+//   - C++20 defines signed right shift as arithmetic (floor division by 2^k); rounding shifts below rely on it.
+//   - "wide" of a representation is the type that holds an exact product of two of them: int16 -> int32,
+//     int32 -> int64. On Cortex-M0 a 64-bit product is a call to __aeabi_lmul (~59 instructions), on M3 an
+//     inline SMULL; 32-bit products are one MULS on both.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+namespace glint::detail {
+
+template <typename T> struct wide;
+template <> struct wide<std::int16_t> { using type = std::int32_t; };
+template <> struct wide<std::uint16_t> { using type = std::uint32_t; };
+template <> struct wide<std::int32_t> { using type = std::int64_t; };
+template <> struct wide<std::uint32_t> { using type = std::uint64_t; };
+template <typename T> using wide_t = typename wide<T>::type;
+
+// Clamps a wide value into the range of T (saturation instead of wrap-around).
+template <typename T, typename W>
+constexpr T saturate(W v) {
+    if (v > static_cast<W>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+    if constexpr (std::is_signed_v<W>) {
+        if (v < static_cast<W>(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
+    }
+    return static_cast<T>(v);
+}
+
+// round(v / 2^s), halves rounded toward +infinity; s == 0 returns v. Exact for every v that does not overflow
+// when the half is added (callers keep one bit of headroom).
+template <typename W>
+constexpr W round_shift(W v, int s) {
+    return s <= 0 ? v : static_cast<W>((v + (static_cast<W>(1) << (s - 1))) >> s);
+}
+
+// Number of significant bits of v (0 for 0). A loop, not a CLZ: ARMv6-M has no CLZ instruction and the
+// builtin becomes a call to __clzsi2; the values here are normalised once per vector, not per pixel.
+template <typename U>
+constexpr int bit_length(U v) {
+    static_assert(std::is_unsigned_v<U>);
+    int n = 0;
+    while (v != 0) { v >>= 1; ++n; }
+    return n;
+}
+
+template <typename S>
+constexpr std::make_unsigned_t<S> magnitude(S v) {
+    using U = std::make_unsigned_t<S>;
+    return v < 0 ? static_cast<U>(U{0} - static_cast<U>(v)) : static_cast<U>(v);
+}
+
+// Floor of the square root of a 64-bit value, digit by digit (exact; 32 iterations of shifts and compares).
+constexpr std::uint32_t isqrt(std::uint64_t v) {
+    std::uint64_t root = 0;
+    std::uint64_t bit = std::uint64_t{1} << 62;
+    while (bit > v) bit >>= 2;
+    while (bit != 0) {
+        if (v >= root + bit) {
+            v -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    return static_cast<std::uint32_t>(root);
+}
+
+// Called only on a failed compile-time check: it is not constexpr, so reaching it inside a constant evaluation
+// is a compile error whose text names the problem (the function name is the message).
+void compile_time_error_value_out_of_range_for_fixed_point_format();
+void compile_time_error_invalid_parameter();
+
+}  // namespace glint::detail

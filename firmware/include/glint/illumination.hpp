@@ -1,0 +1,130 @@
+// glint/illumination.hpp — the Phong illumination model at one surface point.
+//
+//   I = Ia·ka + Σ_i f_att,i · Ip,i · [ kd·(N·Li) + ks·(Ri·V)^n ]        per channel r, g, b
+//
+// Conventions
+//   - N is normalised here (any non-zero length is fine; the zero normal leaves only the ambient term).
+//     L_i and V are unit vectors toward the light and the eye, computed from positions (point and spot lights,
+//     eye point) or given (directional lights). Diffuse and specular only where N·L > 0; the power only where
+//     R·V > 0 (N·H for Blinn-Phong). The spot factor multiplies f_att.
+//   - Dir selects the direction format: q2_30 (default, exact path: 64-bit products in the geometry, the
+//     accuracy stated below) or q2_14 (32-bit products only, for per-pixel work on Cortex-M0; its error grows
+//     with n, measured in tests/test_illumination.cpp).
+//   - Colour arithmetic is 16 x 16 -> 32 bit throughout: each light's kd·(N·L) + ks·x^n is formed in u1_15,
+//     scaled by f_att·spot and by Ip (u5_11), and summed in u8_24 with saturation. The returned channels are
+//     u1_15 in [0, 1]: the sum saturates at full scale, never wraps.
+//   - Error (q2_30, n <= 1024, Ip <= 2): <= 0.5 LSB of an 8-bit channel before the final rounding, measured
+//     over 10^6 random cases against the double-precision judge in sim/reference.
+//   - The number of lights is bounded at compile time by LightSet<Max>.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "glint/color.hpp"
+#include "glint/fixed.hpp"
+#include "glint/light.hpp"
+#include "glint/material.hpp"
+#include "glint/power_table.hpp"
+#include "glint/vec3.hpp"
+
+namespace glint {
+
+template <int MaxLights>
+struct LightSet {
+    static_assert(MaxLights >= 1 && MaxLights <= 255, "LightSet: 1 to 255 lights");
+    static constexpr int capacity = MaxLights;
+    Rgb<u5_11> ambient{};  // Ia
+    Light light[static_cast<unsigned>(MaxLights)]{};
+    std::uint8_t count = 0;
+};
+
+template <typename Dir = q2_30>
+struct SurfacePoint {
+    Vec3<q20_12> position{};
+    Vec3<Dir> normal{};
+};
+
+namespace detail {
+
+template <typename Dir>
+constexpr q2_30 to_q2_30(Dir v) {
+    return convert<q2_30>(v);
+}
+
+// The light's contribution factors at one point: geometric terms in [0, 1] (u1_15).
+struct LightTerms {
+    u1_15 ndl;      // N·L, clamped at 0
+    u1_15 power;    // (R·V)^n or (N·H)^n, 0 without specular
+    u1_15 scale;    // f_att · spot factor
+    bool lit;       // false: the light adds nothing here
+};
+
+template <typename Dir>
+constexpr LightTerms light_terms(const Light& light, const Vec3<q20_12>& p, const Vec3<Dir>& n, const Vec3<Dir>& v,
+                                 bool has_view, const Material& m) {
+    LightTerms out{u1_15::zero(), u1_15::zero(), u1_15::one(), false};
+    Vec3<Dir> l{};
+    if (light.type == LightType::directional) {
+        if constexpr (Dir::frac_bits == 30) {
+            l = light.direction;
+        } else {
+            l = {convert<Dir>(light.direction.x), convert<Dir>(light.direction.y), convert<Dir>(light.direction.z)};
+        }
+    } else {
+        const auto dl = direction_between<Dir>(p, light.position);
+        if (dl.length.is_zero()) return out;  // the light sits on the point: no direction
+        l = dl.direction;
+        out.scale = attenuation(light.attenuation, dl.length);
+        if (light.type == LightType::spot) {
+            const Vec3<q2_30> l30{to_q2_30(l.x), to_q2_30(l.y), to_q2_30(l.z)};
+            const q2_30 cos_alpha = -dot(l30, light.direction);
+            if (cos_alpha < light.cos_cutoff) return out;
+            if (light.falloff != nullptr) out.scale = out.scale * (*light.falloff)(cos_alpha);
+        }
+    }
+    const Dir ndl = dot(n, l);
+    if (ndl.raw <= 0) return out;
+    out.lit = true;
+    out.ndl = convert<u1_15>(Fixed<std::int32_t, Dir::frac_bits>::from_raw(ndl.raw));
+    if (has_view && m.has_specular()) {
+        const Dir x = m.model == SpecularModel::phong ? dot(reflect(n, l), v) : dot(n, half_vector(l, v));
+        out.power = (*m.shininess)(to_q2_30(x));
+    }
+    return out;
+}
+
+}  // namespace detail
+
+// Intensity reflected toward the eye at point s, per channel in [0, 1].
+template <typename Dir = q2_30, int MaxLights>
+constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q20_12>& eye, const Material& m,
+                                const LightSet<MaxLights>& lights) {
+    Rgb<u8_24> acc{};
+    for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
+
+    const Vec3<Dir> n = normalize(s.normal);
+    if (!is_zero(n)) {
+        const auto view = direction_between<Dir>(s.position, eye);
+        const bool has_view = !view.length.is_zero();
+        const int count = lights.count < MaxLights ? lights.count : MaxLights;
+        for (int i = 0; i < count; ++i) {
+            const Light& light = lights.light[static_cast<unsigned>(i)];
+            const detail::LightTerms t = detail::light_terms(light, s.position, n, view.direction, has_view, m);
+            if (!t.lit || t.scale.raw == 0) continue;
+            for (std::size_t c = 0; c < 3; ++c) {
+                // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.
+                const u1_15 surface = mul<u1_15>(m.kd[c], t.ndl) + mul<u1_15>(m.ks[c], t.power);
+                const u1_15 scaled = mul<u1_15>(surface, t.scale);
+                acc[c] = acc[c] + mul<u8_24>(scaled, light.intensity[c]);
+            }
+        }
+    }
+    Rgb<u1_15> out{};
+    for (std::size_t c = 0; c < 3; ++c) {
+        out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
+    }
+    return out;
+}
+
+}  // namespace glint

@@ -1,0 +1,54 @@
+// glint/light.hpp — light sources: directional, point and spot.
+//
+// Conventions
+//   - Right-handed scene space, positions in q20_12 scene units. The same space for surface points and eye.
+//   - Directional: `direction` is the unit vector from the surface toward the light (the lecture's L); f_att = 1.
+//   - Point: `position`; L = normalize(position - P); attenuated by `attenuation` at d = |position - P|.
+//   - Spot: a point light plus a unit `direction` (the beam axis, pointing away from the light), a cut-off
+//     cos_cutoff = cos(theta_c) and a falloff table for cos^p: with cos(alpha) = -L · axis the factor is
+//     cos(alpha)^p when cos(alpha) >= cos_cutoff (the cone's edge belongs to the cone), else 0. p = 0 is no
+//     falloff (falloff == nullptr); otherwise p >= 1 as for any PowerTable.
+//   - A light exactly at the surface point (d = 0) has no direction and contributes nothing; f_att itself is
+//     still well defined there (attenuation.hpp).
+//   - intensity: Ip per channel in u5_11 (HDR up to 31.9995).
+#pragma once
+
+#include <cstdint>
+
+#include "glint/attenuation.hpp"
+#include "glint/color.hpp"
+#include "glint/fixed.hpp"
+#include "glint/power_table.hpp"
+#include "glint/vec3.hpp"
+
+namespace glint {
+
+enum class LightType : std::uint8_t { directional, point, spot };
+
+struct Light {
+    LightType type = LightType::directional;
+    Rgb<u5_11> intensity{};
+    Vec3<q2_30> direction{};  // directional: toward the light; spot: the beam axis
+    Vec3<q20_12> position{};  // point and spot
+    Attenuation attenuation{};
+    q2_30 cos_cutoff = q2_30::zero();      // spot
+    const PowerTable<>* falloff = nullptr;  // spot: cos^p, nullptr for p = 0
+};
+
+consteval Light directional_light(Vec3<q2_30> to_light, Rgb<u5_11> intensity) {
+    return {LightType::directional, intensity, to_light, {}, {}, q2_30::zero(), nullptr};
+}
+
+consteval Light point_light(Vec3<q20_12> position, Rgb<u5_11> intensity, Attenuation att = {}) {
+    return {LightType::point, intensity, {}, position, att, q2_30::zero(), nullptr};
+}
+
+// cutoff_degrees in [0, 90]; falloff: the table for cos^p, or nullptr for p = 0.
+consteval Light spot_light(Vec3<q20_12> position, Vec3<q2_30> axis, double cutoff_degrees,
+                           const PowerTable<>* falloff, Rgb<u5_11> intensity, Attenuation att = {}) {
+    if (!(cutoff_degrees >= 0.0 && cutoff_degrees <= 90.0)) detail::compile_time_error_invalid_parameter();
+    return {LightType::spot, intensity, axis, position, att, q2_30::from_real(detail::ct::cos_degrees(cutoff_degrees)),
+            falloff};
+}
+
+}  // namespace glint
