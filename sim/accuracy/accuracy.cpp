@@ -233,8 +233,8 @@ void run_cases(const ModelOptions& o, ErrorStats& s) {
                     const ref::V3 axis = perturb(g, mul(-1, l_dir), g.uniform(0, 1.2) * cutoff);
                     L.direction = quantize3<q2_30>(axis.x, axis.y, axis.z);
                     r.direction = real3(L.direction);
-                    L.cos_cutoff = quantize<q2_30>(std::cos(cutoff));
-                    r.cos_cutoff = real(L.cos_cutoff);
+                    L.cutoff_chord = quantize<q2_30>(2 * std::sin(cutoff / 2));
+                    r.cos_cutoff = 1 - real(L.cutoff_chord) * real(L.cutoff_chord) / 2;  // the same angle
                     if (g.chance(0.7)) {
                         const int fi = g.below(table_count);
                         L.falloff = tables.table[static_cast<std::size_t>(fi)].get();

@@ -37,7 +37,7 @@ std::array<double, 3> illuminate(V3 position, V3 normal, V3 eye, const Material&
         V3 l;
         double f = 1.0;
         if (light.kind == Kind::directional) {
-            l = light.direction;
+            l = unit(light.direction);
         } else {
             const V3 to_light = light.position - position;
             const double d = length(to_light);
@@ -45,7 +45,7 @@ std::array<double, 3> illuminate(V3 position, V3 normal, V3 eye, const Material&
             l = (1.0 / d) * to_light;
             f = attenuation(light.a, light.b, light.c, d);
             if (light.kind == Kind::spot) {
-                const double cos_alpha = -dot(l, light.direction);
+                const double cos_alpha = -dot(l, unit(light.direction));
                 if (cos_alpha < light.cos_cutoff) continue;
                 if (light.falloff > 0) f *= std::pow(cos_alpha, light.falloff);
             }

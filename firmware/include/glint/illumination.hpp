@@ -77,10 +77,16 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q20_12>& p, cons
         l = dl.direction;
         out.scale = attenuation(light.attenuation, dl.length);
         if (light.type == LightType::spot) {
-            const Vec3<q2_30> l30{to_q2_30(l.x), to_q2_30(l.y), to_q2_30(l.z)};
-            const q2_30 cos_alpha = -dot(l30, light.direction);
-            if (cos_alpha < light.cos_cutoff) return out;
-            if (light.falloff != nullptr) out.scale = out.scale * (*light.falloff)(cos_alpha);
+            // d = (-L) - axis; |d|^2 = 2(1 - cos alpha), exact in Q.60 (each square >> 2 so three cannot overflow).
+            const Vec3<q2_30> d = Vec3<q2_30>{-to_q2_30(l.x), -to_q2_30(l.y), -to_q2_30(l.z)} - light.direction;
+            const std::int64_t d2 = ((std::int64_t{d.x.raw} * d.x.raw) >> 2) + ((std::int64_t{d.y.raw} * d.y.raw) >> 2) +
+                                    ((std::int64_t{d.z.raw} * d.z.raw) >> 2);
+            const std::int64_t chord2 = (std::int64_t{light.cutoff_chord.raw} * light.cutoff_chord.raw) >> 2;
+            if (d2 > chord2) return out;
+            if (light.falloff != nullptr) {
+                const q2_30 cos_alpha = q2_30::from_raw(saturate<std::int32_t>((std::int64_t{1} << 30) - round_shift(d2, 29)));
+                out.scale = out.scale * (*light.falloff)(cos_alpha);
+            }
         }
     }
     const Dir ndl = dot(n, l);

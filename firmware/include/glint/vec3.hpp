@@ -7,7 +7,8 @@
 //     the sum, then rounds once: error <= 1 LSB of T for any inputs, and the result saturates.
 //   - normalize() scales the vector so its largest component has F significant bits (exact, a shift), takes the
 //     reciprocal square root of the squared length by a 48-entry seed and Newton steps y <- y(3 - m·y^2)/2
-//     (3 steps for F = 30, 2 for F = 14), then multiplies. Result: |v̂| = 1 within ~2 LSB of T.
+//     (3 steps for F = 30, 2 for F = 14), then multiplies. Each component is within 4 LSB of T of the
+//     exact unit vector (measured in tests/test_vec3.cpp).
 //     The zero vector normalises to the zero vector (callers treat it as "no direction").
 //   - Costs: for q2_30 every product is 64-bit (about 15 of them per normalize); for q2_14 all are 32-bit.
 //   - Length is a block-floating length: mant · 2^exp scene units with 30 significant bits, so a distance from

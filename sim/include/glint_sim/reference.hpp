@@ -8,7 +8,8 @@
 //   I = Ia·ka + Σ_i f_att,i · Ip,i · [ kd·(N·Li) + ks·(Ri·V)^n ],   Ri = 2N(N·Li) − Li,
 //   f_att = min(1 / (a + b·d + c·d²), 1)                               (1 for directional lights)
 //
-// Conventions match glint/light.hpp: L points from the surface to the light; a spot's axis points away from
+// Conventions match glint/light.hpp: L points from the surface to the light (given directions are normalised
+// here: quantized unit vectors are off by ~1e-9, which matters for cones narrower than ~0.01 degrees); a spot's axis points away from
 // the light; inside the cone (cos α >= cos θc, cos α = −L·axis) the factor is cos^p α. N is normalised here;
 // a zero normal leaves the ambient term; a light at the point itself adds nothing; no specular without a view.
 // The result is not clamped: callers compare min(I, 1) with the fixed-point output.

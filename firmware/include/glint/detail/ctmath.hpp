@@ -16,29 +16,29 @@ inline constexpr double pi = 3.14159265358979323846264338327950288;
 
 constexpr double abs(double x) { return x < 0 ? -x : x; }
 
-// ln(1 + u) for u > -1 via 2·atanh(u / (2 + u)); precise for small |u|, which the specular tables need
+// ln(1 + u) for |u| <= 0.42 via 2·atanh(u / (2 + u)): precise for small |u|, which the specular tables need
 // (they evaluate x^n at x = 1 - t with t down to 2^-30).
-constexpr double log1p(double u) {
-    // Bring 1 + u into [sqrt(1/2), sqrt(2)) by powers of two, tracking the exponent.
-    int k = 0;
-    double m = 1.0 + u;
-    if (m < 0.70710678118654752 || m > 1.41421356237309505) {
-        while (m >= 1.41421356237309505) { m *= 0.5; ++k; }
-        while (m < 0.70710678118654752) { m *= 2.0; --k; }
-        u = m - 1.0;
-    }
+constexpr double log1p_small(double u) {
     const double z = u / (2.0 + u);
     const double z2 = z * z;
     double term = z, sum = 0.0;
-    for (int i = 1; i < 60; i += 2) {
+    for (int i = 1; i < 80; i += 2) {
         sum += term / i;
         term *= z2;
         if (abs(term) < 1e-30) break;
     }
-    return 2.0 * sum + k * ln2;
+    return 2.0 * sum;
 }
 
-constexpr double log(double x) { return log1p(x - 1.0); }
+// ln x for x > 0: x = m · 2^k with m in [sqrt(1/2), sqrt(2)); m - 1 is then exact (Sterbenz).
+constexpr double log(double x) {
+    int k = 0;
+    while (x >= 1.41421356237309505) { x *= 0.5; ++k; }
+    while (x < 0.70710678118654752) { x *= 2.0; --k; }
+    return log1p_small(x - 1.0) + k * ln2;
+}
+
+constexpr double log1p(double u) { return (u > -0.29 && u < 0.41) ? log1p_small(u) : log(1.0 + u); }
 
 constexpr double exp(double y) {
     if (y < -745.0) return 0.0;
@@ -90,6 +90,19 @@ constexpr double cos(double a) {
         term *= -a2 / ((2 * i - 1) * (2 * i));
         sum += term;
         if (abs(term) < 1e-20) break;
+    }
+    return sum;
+}
+
+constexpr double sin(double a) {
+    while (a > pi) a -= 2 * pi;
+    while (a < -pi) a += 2 * pi;
+    const double a2 = a * a;
+    double term = a, sum = a;
+    for (int i = 1; i < 40; ++i) {
+        term *= -a2 / ((2 * i) * (2 * i + 1));
+        sum += term;
+        if (abs(term) < 1e-25 * abs(sum)) break;
     }
     return sum;
 }
