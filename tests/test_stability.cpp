@@ -124,7 +124,11 @@ TEST(Stability, ExponentTenThousand) {
         worst = std::fmax(worst, r.error());
     }
     const auto peak = s.shade(origin, up, at(-1000, 0, 1000));
-    record("n = 1e4, across the lobe", {peak.fixed, peak.judge}, "peak lit, every sample within 0.5 LSB");
+    const auto flank = s.shade(origin, up, at(-1000, 5, 1000));
+    record("n = 1e4, at the peak", peak, "full highlight");
+    record("n = 1e4, on the flank (0.005 rad)", flank, "every sample across the lobe within 0.5 LSB");
+    EXPECT_GT(flank.judge, 5);
+    EXPECT_LT(flank.judge, 250);
     EXPECT_LE(worst, 0.5);
     EXPECT_GT(peak.fixed, 250);
 }
@@ -218,16 +222,19 @@ TEST(Stability, EightLightsSaturateAtFullScale) {
 }
 
 TEST(Stability, DegenerateNormals) {
-    Scene s(0.3, 1, 0.5, &table_32, 32);
-    s.set_ambient(1);
-    s.add(directional(0.2, 0.1, 1, 1));
+    Scene s(0.3, 0.5, 0.3, &table_32, 32);
+    s.set_ambient(0.5);
+    s.add(directional(0.2, 0.1, 1, 0.8));
     const auto zero = s.shade(origin, Vec3<q2_30>{}, at(0, 1, 5));
     record("zero-length normal", zero, "ambient only");
-    EXPECT_NEAR(zero.fixed, 0.3 * 255, 0.01);
+    EXPECT_NEAR(zero.fixed, 0.15 * 255, 0.01);
     const auto unit = s.shade(origin, up, at(0, 1, 5));
     const auto shortn = s.shade(origin, quantize3<q2_30>(0, 0, 0.3), at(0, 1, 5));
     const auto longn = s.shade(origin, quantize3<q2_30>(0, 0, 1.7), at(0, 1, 5));
     record("unnormalized normal, |N| = 0.3", shortn, "same as the unit normal");
+    record("unnormalized normal, |N| = 1.7", longn, "same as the unit normal");
+    EXPECT_GT(unit.fixed, 60);
+    EXPECT_LT(unit.fixed, 250);
     EXPECT_LE(std::fabs(shortn.fixed - unit.fixed), 0.01);
     EXPECT_LE(std::fabs(longn.fixed - unit.fixed), 0.01);
     EXPECT_LE(shortn.error(), 0.5);

@@ -73,8 +73,11 @@ function(glint_cross_check name cpu opt)
 endfunction()
 
 glint_cross_check(m0plus_Os cortex-m0plus -Os)
+set_tests_properties(cross.m0plus_Os PROPERTIES ENVIRONMENT "GLINT_REPORT_DIR=${GLINT_REPORT_DIR}")
 glint_cross_check(m0plus_O2 cortex-m0plus -O2)
+set_tests_properties(cross.m0plus_O2 PROPERTIES ENVIRONMENT "GLINT_REPORT_DIR=${GLINT_REPORT_DIR}")
 glint_cross_check(m3_O2 cortex-m3 -O2)
+set_tests_properties(cross.m3_O2 PROPERTIES ENVIRONMENT "GLINT_REPORT_DIR=${GLINT_REPORT_DIR}")
 
 glint_cross_config(checker_catches_float cortex-m0plus -Os float_use.cpp glint_cross_float_use)
 add_test(NAME cross.checker_catches_float

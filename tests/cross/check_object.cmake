@@ -7,8 +7,11 @@
 # REQUIRED (the extern "C" functions the object must define).
 #
 # The object is never linked, so its undefined symbols are exactly what the code asks of the outside world. The
-# rule is an allowlist: libgcc's integer helpers only. Anything else (floating point, allocation, exceptions,
-# RTTI, any libc function, memcpy and memset included) fails, named, with its category.
+# rule is an allowlist: libgcc's integer helpers, plus the four block routines GCC itself emits for struct copies
+# and zeroing (memcpy, memmove, memset, memcmp: GCC's manual requires every freestanding environment to provide
+# them, and user code copying a returned Rgb or Vec3 needs them as much as the core). Those four are listed
+# separately in the output. Anything else (floating point, allocation, exceptions, RTTI, any other libc
+# function) fails, named, with its category.
 
 cmake_minimum_required(VERSION 3.25)  # script mode: policies such as IN_LIST (CMP0057) need it
 
@@ -29,6 +32,10 @@ set(allowed_helpers
     __bswapsi2 __bswapdi2
     __gnu_thumb1_case_sqi __gnu_thumb1_case_uqi __gnu_thumb1_case_shi __gnu_thumb1_case_uhi
     __gnu_thumb1_case_si)
+
+# GCC's freestanding contract (gcc.gnu.org/onlinedocs/gcc/Standards.html): emitted by the compiler, not called
+# by glint; the boards provide them.
+set(compiler_block_routines memcpy memmove memset memcmp)
 
 # Why a symbol is not allowed; only for the message, since everything off the allowlist fails anyway.
 function(classify sym out)
@@ -114,12 +121,15 @@ if(NOT rc EQUAL 0)
 endif()
 string(REGEX MATCHALL "U [^\n]+" undefined "${undefined}")
 set(helpers "")
+set(block_routines "")
 set(failures "")
 set(rejected "")
 foreach(entry IN LISTS undefined)
   string(SUBSTRING "${entry}" 2 -1 sym)
   if(sym IN_LIST allowed_helpers)
     list(APPEND helpers ${sym})
+  elseif(sym IN_LIST compiler_block_routines)
+    list(APPEND block_routines ${sym})
   else()
     classify("${sym}" kind)
     set(shown "${sym}")
@@ -139,7 +149,19 @@ if(helpers)
 else()
   set(helper_text "(none)")
 endif()
-message("${NAME}: libgcc helpers: ${helper_text}")
+# Also kept for the end of the test command (.ci/test prints $GLINT_REPORT_DIR/*.txt).
+function(keep line)
+  message("${line}")
+  if(DEFINED ENV{GLINT_REPORT_DIR})
+    file(APPEND "$ENV{GLINT_REPORT_DIR}/cross.txt" "${line}\n")
+  endif()
+endfunction()
+keep("${NAME}: libgcc helpers: ${helper_text}")
+if(block_routines)
+  list(SORT block_routines)
+  list(JOIN block_routines " " block_text)
+  keep("${NAME}: compiler-emitted block routines (GCC's freestanding contract): ${block_text}")
+endif()
 
 # Berkeley "text" counts code and read-only data together; the per-section listing separates them.
 execute_process(COMMAND "${SIZE}" -A "${OBJECT}" OUTPUT_VARIABLE sections)
@@ -156,8 +178,7 @@ foreach(row IN LISTS rows)
 endforeach()
 execute_process(COMMAND "${SIZE}" "${OBJECT}" OUTPUT_VARIABLE berkeley)
 string(REGEX MATCH "\n[ \t]*([0-9]+)[ \t]+([0-9]+)[ \t]+([0-9]+)" _ "${berkeley}")
-message("${NAME}: size: text ${CMAKE_MATCH_1} B (code .text* ${code} B + read-only data .rodata* ${rodata} B), "
-        "data ${CMAKE_MATCH_2} B, bss ${CMAKE_MATCH_3} B")
+keep("${NAME}: size: text ${CMAKE_MATCH_1} B (code .text* ${code} B + read-only data .rodata* ${rodata} B), data ${CMAKE_MATCH_2} B, bss ${CMAKE_MATCH_3} B")
 
 if(failures)
   foreach(line sym IN ZIP_LISTS failures rejected)
