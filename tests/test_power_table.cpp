@@ -97,3 +97,25 @@ TEST(PowerTable, InputsOutsideZeroOneAreClamped) {
     EXPECT_EQ(t(q2_30::max()), u1_15::one());
     EXPECT_EQ(t(q2_30::from_raw((1 << 30) + 1)), u1_15::one());
 }
+
+// Beyond the required exponents: 512 log-spaced real n over [1, 1024] (tables built at run time, which
+// RunTimeBuilderIsBitIdenticalToCompileTime shows are the compiler's tables), each checked exhaustively.
+TEST(PowerTable, DenseSweepOfRealExponents) {
+    double worst = 0, worst_n = 0;
+    bool monotone = true;
+    for (int i = 0; i < 512; ++i) {
+        const double n = std::pow(1024.0, i / 511.0);
+        const auto r = sim::measure_table(sim::power_table_at_run_time(n), n);
+        monotone = monotone && r.monotone && r.classes_constant;
+        if (r.max_error_lsb > worst) {
+            worst = r.max_error_lsb;
+            worst_n = n;
+        }
+    }
+    char b[160];
+    std::snprintf(b, sizeof b, "Dense sweep, 512 log-spaced n in [1, 1024], exhaustive: max error %.4f LSB (at n = %.4f), monotone %s",
+                  worst, worst_n, monotone ? "yes" : "NO");
+    test::report("power_table", b);
+    EXPECT_TRUE(monotone);
+    EXPECT_LE(worst, 0.5);
+}

@@ -13,8 +13,8 @@
 //   - Colour arithmetic is 16 x 16 -> 32 bit throughout: each light's kd·(N·L) + ks·x^n is formed in u1_15,
 //     scaled by f_att·spot and by Ip (u5_11), and summed in u8_24 with saturation. The returned channels are
 //     u1_15 in [0, 1]: the sum saturates at full scale, never wraps.
-//   - Error (q2_30, n <= 1024, Ip <= 2): <= 0.5 LSB of an 8-bit channel before the final rounding, measured
-//     over 10^6 random cases against the double-precision judge in sim/reference.
+//   - Error (q2_30, n <= 1024, Ip <= 1.5): <= 0.5 LSB of an 8-bit channel before the final rounding, asserted
+//     over 10^6 random cases against the double-precision judge in sim/reference (tests/test_illumination.cpp).
 //   - The number of lights is bounded at compile time by LightSet<Max>.
 #pragma once
 

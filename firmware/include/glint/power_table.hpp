@@ -14,7 +14,8 @@
 //     16-bit rounding of t add < 0.05 LSB. The exhaustive test in tests/test_power_table.cpp prints the measured
 //     maximum for each exponent. Monotone non-decreasing in x by construction (monotone entries, monotone index).
 //   - Size: sizeof(PowerTable<128>) = 268 bytes per exponent (129 entries of 2 bytes + 10 bytes of parameters).
-//   - Cost: about 15 instructions inside the window, 6 outside it (compare and return).
+//   - Cost: inside the window one rounding shift, two 32-bit multiplies (index, interpolation) and two loads;
+//     outside it a compare and a return. Instruction counts on Cortex-M come from the QEMU harness.
 //   - Tables are made by the compiler: `constexpr auto t = glint::power_table(32.0);`. The maker evaluates
 //     x^n in double precision, so it must only ever run at compile time on the target (host tools may run it
 //     at run time for scenes read from files).
