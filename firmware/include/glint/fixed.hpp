@@ -19,6 +19,7 @@
 //   q20_12  positions in scene units: ±524288, step 1/4096 (a light 10^5 units away fits).
 //   u20_12  distances.
 //   u16_16  attenuation coefficients a, b, c: up to 65535, step 1/65536.
+//   q16_16  transform matrix elements (rotation, scale, projection scale factors).
 //   u8_24   per-channel accumulator of the illumination sum, saturating at 256.
 #pragma once
 
@@ -74,6 +75,7 @@ using u5_11 = Fixed<std::uint16_t, 11>;
 using q20_12 = Fixed<std::int32_t, 12>;
 using u20_12 = Fixed<std::uint32_t, 12>;
 using u16_16 = Fixed<std::uint32_t, 16>;
+using q16_16 = Fixed<std::int32_t, 16>;
 using u8_24 = Fixed<std::uint32_t, 24>;
 
 template <typename T> struct is_fixed : std::false_type {};

@@ -1,0 +1,162 @@
+// glint/geometry.hpp — from view-space triangles to snapped screen triangles: projection, clipping against
+// the near and far planes and an x/y guard band, back-face culling, viewport mapping.
+//
+// Conventions
+//   - View space: camera at the origin looking down -z, y up, positions in q20_12. d = -z is the view depth.
+//   - Perspective: x_c = sx·x, y_c = sy·y, w = d (sx = f/aspect, sy = f, f = 1/tan(fov_y/2)).
+//     Orthographic: x_c = sx·x, y_c = sy·y, w = 1 (sx = 2/width, sy = 2/height of the view volume).
+//     Inside: near <= d <= far and |x_c|, |y_c| <= G·w with the guard band G = 8 (the visible screen is
+//     |x_c|, |y_c| <= w). Clipping to the guard band instead of the screen keeps almost every visible
+//     triangle unclipped while bounding screen coordinates: |x|, |y| < 9 · 4096 · 8 < 2^19 sub-pixels for
+//     images up to 4096 pixels wide, so the rasterizer's products fit 64 bits.
+//   - Clipping is Sutherland-Hodgman against the six planes, exact in 64-bit integers; every output vertex
+//     carries its barycentric weights (q2_30) with respect to the source triangle's corners, so any attribute
+//     can be interpolated to it, in fixed point here or in double precision by the reference renderer.
+//   - Viewport: X = 8W·(1 + x_c/w), Y = 8H·(1 - y_c/w) in sub-pixels (4 fraction bits), rounded once.
+//     Depth: z = far·(d - near) / (d·(far - near)) (perspective; affine in screen space, so it interpolates
+//     linearly) or (d - near) / (far - near) (orthographic), as 16 bits.
+//   - Back faces (seen from the eye, by the view-space winding) are culled when asked; with perspective a
+//     triangle faces away when its plane's normal points away from the eye: N·P0 >= 0.
+//   - Costs: per triangle one 64-bit cross product; per vertex one 64-bit division for the screen position
+//     and one for the depth. Clipping costs divisions only for the edges it cuts.
+#pragma once
+
+#include <cstdint>
+
+#include "glint/detail/integer.hpp"
+#include "glint/fixed.hpp"
+#include "glint/raster.hpp"
+#include "glint/vec3.hpp"
+
+namespace glint {
+
+struct Projection {
+    bool perspective = true;
+    q16_16 sx = q16_16::one(), sy = q16_16::one();
+    q20_12 near = q20_12::from_raw(1 << 10), far = q20_12::from_raw(100 << 12);
+};
+
+struct ClipVertex {
+    std::int64_t x = 0, y = 0;  // clip space, q20_12 units
+    std::int64_t w = 0;         // q20_12 units
+    std::int64_t d = 0;         // view depth, q20_12 units
+    q2_30 b[3] = {};            // weights of the source triangle's corners
+};
+
+// A triangle ready for rasterize(): snapped vertices plus their source weights (row k = vertex k).
+struct ScreenTriangle {
+    ScreenVertex v[3];
+    q2_30 b[3][3];
+};
+
+inline constexpr std::int64_t guard_band = 8;
+
+constexpr ClipVertex to_clip(const Projection& p, const Vec3<q20_12>& v, int corner) {
+    ClipVertex c;
+    c.x = detail::round_shift(std::int64_t{p.sx.raw} * v.x.raw, 16);
+    c.y = detail::round_shift(std::int64_t{p.sy.raw} * v.y.raw, 16);
+    c.d = -std::int64_t{v.z.raw};
+    c.w = p.perspective ? c.d : (std::int64_t{1} << 12);
+    c.b[corner] = q2_30::one();
+    return c;
+}
+
+namespace detail {
+
+// round(a · t / 2^30) for |a| < 2^46 and |t| <= 2^31, exact, with 64-bit products only.
+constexpr std::int64_t mul_q30(std::int64_t a, std::int64_t t) {
+    const std::int64_t ah = a >> 16, al = a & 0xFFFF;
+    const std::int64_t hi = ah * t, lo = al * t;
+    const std::int64_t q = hi >> 14, r = hi & 0x3FFF;
+    return q + ((r * 65536 + lo + (std::int64_t{1} << 29)) >> 30);
+}
+
+// sa / (sa - sb) as q2_30 for sa, sb of opposite signs (or sb = 0 < sa): the crossing of edge a -> b.
+constexpr std::int64_t crossing(std::int64_t sa, std::int64_t sb) {
+    std::int64_t num = sa, den = sa - sb;
+    if (den < 0) { num = -num; den = -den; }
+    while (den >= (std::int64_t{1} << 32)) { num >>= 1; den >>= 1; }
+    return (num * (std::int64_t{1} << 30)) / den;
+}
+
+constexpr ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, std::int64_t t) {
+    ClipVertex r;
+    r.x = a.x + mul_q30(b.x - a.x, t);
+    r.y = a.y + mul_q30(b.y - a.y, t);
+    r.w = a.w + mul_q30(b.w - a.w, t);
+    r.d = a.d + mul_q30(b.d - a.d, t);
+    for (int k = 0; k < 3; ++k)
+        r.b[k] = q2_30::from_raw(static_cast<std::int32_t>(a.b[k].raw + mul_q30(std::int64_t{b.b[k].raw} - a.b[k].raw, t)));
+    return r;
+}
+
+// Signed distance to plane k (>= 0 inside).
+constexpr std::int64_t plane_distance(const ClipVertex& v, int k, std::int64_t near, std::int64_t far) {
+    switch (k) {
+        case 0: return v.d - near;
+        case 1: return far - v.d;
+        case 2: return guard_band * v.w - v.x;
+        case 3: return guard_band * v.w + v.x;
+        case 4: return guard_band * v.w - v.y;
+        default: return guard_band * v.w + v.y;
+    }
+}
+
+// q / r rounded to nearest for r > 0.
+constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
+    return q >= 0 ? (q + r / 2) / r : -((-q + r / 2) / r);
+}
+
+}  // namespace detail
+
+// Clips a triangle to the view volume; writes the polygon's vertices (at most 9) and returns their count
+// (0 when nothing is left).
+constexpr int clip_triangle(const Projection& p, const ClipVertex (&in)[3], ClipVertex (&out)[9]) {
+    ClipVertex buf[2][9];
+    int n = 3;
+    for (int i = 0; i < 3; ++i) buf[0][i] = in[i];
+    int cur = 0;
+    const std::int64_t near = p.near.raw, far = p.far.raw;
+    for (int k = 0; k < 6; ++k) {
+        bool all_in = true;
+        for (int i = 0; i < n; ++i) all_in = all_in && detail::plane_distance(buf[cur][i], k, near, far) >= 0;
+        if (all_in) continue;
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const ClipVertex& a = buf[cur][i];
+            const ClipVertex& b = buf[cur][(i + 1) % n];
+            const std::int64_t sa = detail::plane_distance(a, k, near, far), sb = detail::plane_distance(b, k, near, far);
+            if (sa >= 0) buf[1 - cur][m++] = a;
+            if ((sa >= 0) != (sb >= 0)) buf[1 - cur][m++] = detail::lerp(a, b, detail::crossing(sa, sb));
+        }
+        cur = 1 - cur;
+        n = m;
+        if (n < 3) return 0;
+    }
+    for (int i = 0; i < n; ++i) out[i] = buf[cur][i];
+    return n;
+}
+
+// Viewport mapping and depth of a vertex inside the view volume.
+constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int width, int height) {
+    ScreenVertex s;
+    const std::int64_t hw = 8 * std::int64_t{width}, hh = 8 * std::int64_t{height};
+    const std::int64_t w = c.w > 0 ? c.w : 1;
+    s.x = static_cast<std::int32_t>(hw + detail::round_div(hw * c.x, w));
+    s.y = static_cast<std::int32_t>(hh - detail::round_div(hh * c.y, w));
+    // Depth as the ratio num/den in [0, 1]; every factor is below 2^31 (d <= far after clipping), so the
+    // products are exact in 64 bits.
+    std::int64_t num = c.d - p.near.raw, den = std::int64_t{p.far.raw} - p.near.raw;
+    if (p.perspective) {
+        num *= p.far.raw;
+        den *= c.d;
+    }
+    if (num < 0) num = 0;
+    if (num > den) num = den;
+    while (den >= (std::int64_t{1} << 32)) { num >>= 1; den >>= 1; }
+    const std::int64_t q = den > 0 ? (num << 30) / den : 0;
+    s.z = static_cast<std::uint16_t>((q * 65535 + (std::int64_t{1} << 29)) >> 30);
+    return s;
+}
+
+}  // namespace glint

@@ -1,0 +1,86 @@
+// glint/pixel_format.hpp — from shaded colour (Rgb<u1_15>, linear, [0, 1]) to stored pixels.
+//
+// Conventions
+//   - A pixel format is a type with `bytes` (per pixel), `store(std::uint8_t*, Rgb<u1_15>)` and
+//     `load(const std::uint8_t*) -> Rgb<u1_15>` (for tests and tools). Later formats (4-bit grey, 1-bit with
+//     dithering, the panels' wire formats) plug in the same way; the renderer is a template over the format.
+//   - Channels round to nearest: v8 = round(255·c), v5 = round(31·c), v6 = round(63·c). RGB565 is stored
+//     in native byte order in memory (the panel drivers send it big-endian).
+//   - Grey uses Rec. 601 luma weights in 8.8 fixed point: (77 r + 150 g + 29 b) / 256.
+#pragma once
+
+#include <cstdint>
+
+#include "glint/color.hpp"
+#include "glint/fixed.hpp"
+
+namespace glint {
+
+namespace detail {
+// round(c · max) for c in u1_15 clamped to [0, 1].
+constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) {
+    const std::uint32_t v = c.raw > 32768u ? 32768u : c.raw;
+    return (v * max + 16384u) >> 15;
+}
+constexpr u1_15 expand_channel(std::uint32_t v, std::uint32_t max) {
+    return u1_15::from_raw(static_cast<std::uint16_t>((v * 32768u + max / 2) / max));
+}
+}  // namespace detail
+
+struct Rgb888 {
+    static constexpr int bytes = 3;
+    static constexpr const char* name = "rgb888";
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
+        p[0] = static_cast<std::uint8_t>(detail::quantize_channel(c.r, 255));
+        p[1] = static_cast<std::uint8_t>(detail::quantize_channel(c.g, 255));
+        p[2] = static_cast<std::uint8_t>(detail::quantize_channel(c.b, 255));
+    }
+    static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
+        return {detail::expand_channel(p[0], 255), detail::expand_channel(p[1], 255), detail::expand_channel(p[2], 255)};
+    }
+};
+
+struct Rgb565 {
+    static constexpr int bytes = 2;
+    static constexpr const char* name = "rgb565";
+    static constexpr std::uint16_t pack(Rgb<u1_15> c) {
+        return static_cast<std::uint16_t>((detail::quantize_channel(c.r, 31) << 11) |
+                                          (detail::quantize_channel(c.g, 63) << 5) | detail::quantize_channel(c.b, 31));
+    }
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
+        const std::uint16_t v = pack(c);
+        p[0] = static_cast<std::uint8_t>(v & 0xFF);  // little-endian in memory, whatever the host
+        p[1] = static_cast<std::uint8_t>(v >> 8);
+    }
+    static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
+        const std::uint32_t v = p[0] | (std::uint32_t{p[1]} << 8);
+        return {detail::expand_channel(v >> 11, 31), detail::expand_channel((v >> 5) & 63, 63), detail::expand_channel(v & 31, 31)};
+    }
+};
+
+struct Grey8 {
+    static constexpr int bytes = 1;
+    static constexpr const char* name = "grey8";
+    static constexpr u1_15 luma(Rgb<u1_15> c) {
+        auto clamp = [](u1_15 x) { return x.raw > 32768u ? 32768u : std::uint32_t{x.raw}; };
+        return u1_15::from_raw(static_cast<std::uint16_t>((77u * clamp(c.r) + 150u * clamp(c.g) + 29u * clamp(c.b) + 128u) >> 8));
+    }
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
+        p[0] = static_cast<std::uint8_t>(detail::quantize_channel(luma(c), 255));
+    }
+    static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
+        const u1_15 g = detail::expand_channel(p[0], 255);
+        return {g, g, g};
+    }
+};
+
+// A caller-owned frame: width x height pixels of Format, rows `stride` bytes apart, top row first.
+template <typename Format>
+struct FrameView {
+    std::uint8_t* pixels = nullptr;
+    int width = 0, height = 0;
+    int stride = 0;
+    constexpr std::uint8_t* at(int x, int y) const { return pixels + y * stride + x * Format::bytes; }
+};
+
+}  // namespace glint

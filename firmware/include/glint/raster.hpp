@@ -1,0 +1,119 @@
+// glint/raster.hpp — the scanline rasterizer: coverage by the top-left rule, screen-space interpolation
+// weights, and the 16-bit depth test.
+//
+// Conventions
+//   - Screen coordinates are sub-pixel integers, 4 fraction bits (1 pixel = 16). Row 0 is the top; the centre
+//     of pixel (c, r) is (16c + 8, 16r + 8). Vertices are snapped to this grid once, by the geometry stage.
+//   - Coverage: a pixel belongs to a triangle when its centre is inside, by exact integer arithmetic, with the
+//     top-left rule for centres on an edge: left and top edges are in, right and bottom edges are out. Every
+//     edge is evaluated from its upper end, so two triangles sharing an edge split its pixels exactly: no gap,
+//     no pixel drawn twice.
+//   - The triangle is walked top to bottom; on each scanline the span between the two active edges is walked
+//     left to right. Each edge's crossing with the scanline is ceil(((x_top - 8)·dy + (y - y_top)·dx) / 16dy),
+//     exact in 64-bit integers.
+//   - Interpolation is linear in screen space, as in the lecture: the barycentric numerators n1, n2 (twice the
+//     areas of the sub-triangles, exact integers) are stepped along the scanline, and the weights
+//     λ1 = n1/A, λ2 = n2/A (A = twice the triangle's area) are formed in q2_30 with one reciprocal per
+//     triangle. Any attribute is then a0 + λ1·(a1 - a0) + λ2·(a2 - a0): the value the lecture's
+//     edge-then-span interpolation gives, without its accumulated rounding.
+//   - Depth: 16-bit, z = 0 at the near plane, 0xFFFF at the far plane; a pixel is drawn when its z is strictly
+//     less than the stored one. A null depth buffer disables the test.
+//   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
+#pragma once
+
+#include <cstdint>
+
+#include "glint/detail/integer.hpp"
+#include "glint/fixed.hpp"
+
+namespace glint {
+
+struct ScreenVertex {
+    std::int32_t x = 0, y = 0;  // sub-pixel, 4 fraction bits
+    std::uint16_t z = 0;        // depth
+};
+
+// What the rasterizer hands the shading stage for each pixel that passes the depth test.
+struct Fragment {
+    int x, y;                    // pixel
+    q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2)
+    std::int64_t n1, n2, area;   // the exact numerators and denominator: l = n / area
+    std::uint16_t z;
+};
+
+namespace detail {
+
+constexpr std::int64_t ceil_div(std::int64_t n, std::int64_t d) {  // d > 0
+    return n >= 0 ? (n + d - 1) / d : -((-n) / d);
+}
+
+// First pixel column whose centre is at or right of the edge on the scanline through y (sub-pixel units).
+constexpr std::int64_t edge_column(const ScreenVertex& top, const ScreenVertex& bottom, std::int64_t y) {
+    const std::int64_t dx = std::int64_t{bottom.x} - top.x, dy = std::int64_t{bottom.y} - top.y;
+    return ceil_div((std::int64_t{top.x} - 8) * dy + (y - top.y) * dx, 16 * dy);
+}
+
+}  // namespace detail
+
+// Walks the pixels of triangle v[0..2] inside [0, width) x [0, height), in either winding. For each pixel
+// whose depth passes, calls shade(const Fragment&) and stores the depth. Degenerate triangles draw nothing.
+template <typename Shade>
+constexpr void rasterize(const ScreenVertex (&v)[3], int width, int height, std::uint16_t* depth, Shade&& shade) {
+    std::int64_t area = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) -
+                        (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
+    if (area == 0) return;
+    const std::int64_t sign = area > 0 ? 1 : -1;
+    area *= sign;
+
+    // λ = n / area as q2_30 through one reciprocal: area is brought below 2^31 by a shift s (n follows it),
+    // then λ = (n >> s) · floor(2^61 / (area >> s)) >> 31. Inside the triangle 0 <= n <= area, so no overflow.
+    const int bits = detail::bit_length(static_cast<std::uint64_t>(area));
+    const int s = bits > 31 ? bits - 31 : 0;
+    const std::int64_t recip = (std::int64_t{1} << 61) / (area >> s);
+    auto weight = [&](std::int64_t n) { return q2_30::from_raw(static_cast<std::int32_t>(((n >> s) * recip) >> 31)); };
+
+    // Sort by y (stable on ties, which only decides which horizontal edge is skipped).
+    int i0 = 0, i1 = 1, i2 = 2;
+    if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
+    if (v[i2].y < v[i1].y) { const int t = i1; i1 = i2; i2 = t; }
+    if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
+    const ScreenVertex &top = v[i0], &mid = v[i1], &bot = v[i2];
+
+    // Rows whose centre y satisfies top.y <= y < bot.y.
+    std::int64_t row = detail::ceil_div(std::int64_t{top.y} - 8, 16);
+    std::int64_t row_end = detail::ceil_div(std::int64_t{bot.y} - 8, 16);
+    if (row < 0) row = 0;
+    if (row_end > height) row_end = height;
+
+    const std::int64_t dx20 = std::int64_t{v[2].x} - v[0].x, dy20 = std::int64_t{v[2].y} - v[0].y;
+    const std::int64_t dx10 = std::int64_t{v[1].x} - v[0].x, dy10 = std::int64_t{v[1].y} - v[0].y;
+    for (; row < row_end; ++row) {
+        const std::int64_t yc = 16 * row + 8;
+        const std::int64_t c_long = detail::edge_column(top, bot, yc);
+        const std::int64_t c_short = yc < mid.y ? detail::edge_column(top, mid, yc) : detail::edge_column(mid, bot, yc);
+        std::int64_t c0 = c_long < c_short ? c_long : c_short;
+        std::int64_t c1 = c_long < c_short ? c_short : c_long;
+        if (c0 < 0) c0 = 0;
+        if (c1 > width) c1 = width;
+        if (c0 >= c1) continue;
+        // Numerators at the first centre of the span, then stepped by one pixel (16 sub-pixel units).
+        const std::int64_t px = 16 * c0 + 8 - v[0].x, py = yc - v[0].y;
+        std::int64_t n1 = sign * (px * dy20 - dx20 * py);
+        std::int64_t n2 = sign * (dx10 * py - px * dy10);
+        const std::int64_t step1 = sign * 16 * dy20, step2 = -sign * 16 * dy10;
+        std::uint16_t* zrow = depth != nullptr ? depth + row * width : nullptr;
+        for (std::int64_t c = c0; c < c1; ++c, n1 += step1, n2 += step2) {
+            const q2_30 l1 = weight(n1), l2 = weight(n2);
+            const std::int64_t z = std::int64_t{v[0].z} + detail::round_shift(std::int64_t{l1.raw} * (std::int64_t{v[1].z} - v[0].z) +
+                                                                        std::int64_t{l2.raw} * (std::int64_t{v[2].z} - v[0].z), 30);
+            const auto z16 = static_cast<std::uint16_t>(z < 0 ? 0 : (z > 0xFFFF ? 0xFFFF : z));
+            if (zrow != nullptr) {
+                if (z16 >= zrow[c]) continue;
+                zrow[c] = z16;
+            }
+            shade(Fragment{static_cast<int>(c), static_cast<int>(row), l1, l2, n1, n2, area, z16});
+        }
+    }
+}
+
+}  // namespace glint

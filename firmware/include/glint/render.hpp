@@ -1,0 +1,164 @@
+// glint/render.hpp — drawing a mesh: flat, Gouraud or Phong shading over the scanline rasterizer.
+//
+// Conventions
+//   - Lighting happens in view space (eye at the origin): the caller gives the object's model-view transform,
+//     its normal matrix, and the lights already in view space. Data flows one way: mesh -> transform ->
+//     clip and snap (geometry.hpp) -> rasterize (raster.hpp) -> shade -> pixel format -> frame.
+//   - Flat: the model once per triangle, at its centroid, with the normal of its plane. Gouraud: the model
+//     at each corner, colours interpolated. Phong: normals and positions interpolated, the normal
+//     renormalised and the model evaluated at every pixel, with the per-pixel eye vector.
+//   - Interpolation is linear in screen space (the lecture's); with perspective_correct the weights are
+//     corrected by 1/w per pixel (one 64-bit division per pixel).
+//   - Buffers belong to the caller: the frame, the 16-bit depth buffer (may be null: no depth test) and one
+//     scratch entry per mesh vertex. Nothing is allocated.
+//   - Gouraud and Phong need normals in the mesh (normals.hpp estimates them); flat needs none.
+#pragma once
+
+#include <cstdint>
+
+#include "glint/color.hpp"
+#include "glint/fixed.hpp"
+#include "glint/geometry.hpp"
+#include "glint/illumination.hpp"
+#include "glint/material.hpp"
+#include "glint/mesh.hpp"
+#include "glint/pixel_format.hpp"
+#include "glint/raster.hpp"
+#include "glint/transform.hpp"
+#include "glint/vec3.hpp"
+
+namespace glint {
+
+enum class Shading : std::uint8_t { flat, gouraud, phong };
+
+struct RenderObject {
+    MeshView mesh;
+    Affine model_view;           // object space -> view space
+    NormalMatrix normal_matrix;  // the same for normals
+    const Material* material = nullptr;
+    Shading shading = Shading::gouraud;
+    bool cull_backfaces = true;
+    bool perspective_correct = false;
+};
+
+template <typename Format>
+struct RenderTarget {
+    FrameView<Format> frame;
+    std::uint16_t* depth = nullptr;  // width x height, cleared to 0xFFFF by the caller; null: no depth test
+};
+
+// One entry per mesh vertex, supplied by the caller.
+struct VertexScratch {
+    Vec3<q20_12> position;  // view space
+};
+
+namespace detail {
+
+// Σ w_k · v_k for weights in q2_30 (they sum to 1), per component.
+constexpr std::int64_t blend(const q2_30 (&w)[3], std::int64_t v0, std::int64_t v1, std::int64_t v2) {
+    return round_shift(std::int64_t{w[0].raw} * v0 + std::int64_t{w[1].raw} * v1 + std::int64_t{w[2].raw} * v2, 30);
+}
+
+// What is interpolated across a triangle, per corner.
+struct Corner {
+    Rgb<u1_15> colour;      // gouraud
+    Vec3<q2_30> normal;     // phong
+    Vec3<q20_12> position;  // phong
+};
+
+template <typename T>
+constexpr T blend_fixed(const q2_30 (&w)[3], T a, T b, T c) {
+    return T::from_raw(saturate<typename T::rep>(blend(w, a.raw, b.raw, c.raw)));
+}
+
+constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
+    Corner r;
+    for (std::size_t k = 0; k < 3; ++k) r.colour[k] = blend_fixed(w, c[0].colour[k], c[1].colour[k], c[2].colour[k]);
+    r.normal = {blend_fixed(w, c[0].normal.x, c[1].normal.x, c[2].normal.x), blend_fixed(w, c[0].normal.y, c[1].normal.y, c[2].normal.y),
+                blend_fixed(w, c[0].normal.z, c[1].normal.z, c[2].normal.z)};
+    r.position = {blend_fixed(w, c[0].position.x, c[1].position.x, c[2].position.x),
+                  blend_fixed(w, c[0].position.y, c[1].position.y, c[2].position.y),
+                  blend_fixed(w, c[0].position.z, c[1].position.z, c[2].position.z)};
+    return r;
+}
+
+}  // namespace detail
+
+template <typename Format, int MaxLights>
+constexpr void render(const RenderObject& obj, const Projection& proj, const LightSet<MaxLights>& lights,
+                      const RenderTarget<Format>& target, VertexScratch* scratch) {
+    const MeshView& mesh = obj.mesh;
+    const Material& mat = *obj.material;
+    const Vec3<q20_12> eye{};
+    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i) scratch[i].position = apply(obj.model_view, mesh.positions[i]);
+
+    for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
+        const Vec3<q20_12>* p[3] = {&scratch[mesh.index[3 * t]].position, &scratch[mesh.index[3 * t + 1]].position,
+                                    &scratch[mesh.index[3 * t + 2]].position};
+        const Vec3<q2_30> face = detail::face_normal(*p[0], *p[1], *p[2]);
+        if (is_zero(face)) continue;
+        if (obj.cull_backfaces) {
+            const std::int64_t facing = proj.perspective ? (std::int64_t{face.x.raw} * p[0]->x.raw + std::int64_t{face.y.raw} * p[0]->y.raw +
+                                                            std::int64_t{face.z.raw} * p[0]->z.raw)
+                                                         : -std::int64_t{face.z.raw};
+            if (facing >= 0) continue;
+        }
+
+        // Shading inputs at the three corners.
+        detail::Corner corner[3];
+        Rgb<u1_15> flat_colour{};
+        if (obj.shading == Shading::flat) {
+            const Vec3<q20_12> centroid{
+                q20_12::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->x.raw} + p[1]->x.raw + p[2]->x.raw) / 3)),
+                q20_12::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->y.raw} + p[1]->y.raw + p[2]->y.raw) / 3)),
+                q20_12::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->z.raw} + p[1]->z.raw + p[2]->z.raw) / 3))};
+            flat_colour = illuminate(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
+        } else {
+            for (std::uint32_t k = 0; k < 3; ++k) {
+                const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
+                corner[k].normal = n;
+                corner[k].position = *p[k];
+                if (obj.shading == Shading::gouraud) corner[k].colour = illuminate(SurfacePoint<q2_30>{*p[k], n}, eye, mat, lights);
+            }
+        }
+
+        ClipVertex cv[3] = {to_clip(proj, *p[0], 0), to_clip(proj, *p[1], 1), to_clip(proj, *p[2], 2)};
+        ClipVertex poly[9];
+        const int n = clip_triangle(proj, cv, poly);
+        for (int f = 1; f + 1 < n; ++f) {
+            const ClipVertex* tri[3] = {&poly[0], &poly[f], &poly[f + 1]};
+            ScreenVertex sv[3];
+            detail::Corner c[3];
+            std::int64_t w[3];
+            for (int k = 0; k < 3; ++k) {
+                sv[k] = to_screen(proj, *tri[k], target.frame.width, target.frame.height);
+                if (obj.shading != Shading::flat) c[k] = detail::blend_corner(tri[k]->b, corner);
+                w[k] = tri[k]->w > 0 ? tri[k]->w : 1;
+            }
+            // Perspective correction: weights ∝ λ_k / w_k, with 1/w_k scaled by the smallest w (only ratios count).
+            std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
+            if (obj.perspective_correct && proj.perspective) {
+                const std::int64_t wmin = w[0] < w[1] ? (w[0] < w[2] ? w[0] : w[2]) : (w[1] < w[2] ? w[1] : w[2]);
+                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / w[k];
+            }
+            rasterize(sv, target.frame.width, target.frame.height, target.depth, [&](const Fragment& fr) {
+                Rgb<u1_15> colour = flat_colour;
+                if (obj.shading != Shading::flat) {
+                    q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
+                    if (obj.perspective_correct && proj.perspective) {
+                        std::int64_t q[3], sum = 0;
+                        for (int k = 0; k < 3; ++k) sum += q[k] = detail::round_shift(std::int64_t{l[k].raw} * inv_w[k], 30);
+                        if (sum > 0)
+                            for (int k = 0; k < 3; ++k) l[k] = q2_30::from_raw(static_cast<std::int32_t>((q[k] << 30) / sum));
+                    }
+                    const detail::Corner here = detail::blend_corner(l, c);
+                    colour = obj.shading == Shading::gouraud ? here.colour
+                                                             : illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                }
+                Format::store(target.frame.at(fr.x, fr.y), colour);
+            });
+        }
+    }
+}
+
+}  // namespace glint

@@ -1,0 +1,52 @@
+// glint/transform.hpp — affine transforms of positions and of normals.
+//
+// Conventions
+//   - Affine: p' = M·p + t with M's elements in q16_16 (rotation, scale up to 32767, shear) and t in q20_12.
+//     Positions are q20_12; each product is 64-bit and rounded once per component (error <= 1.5 LSB of
+//     q20_12 plus M's own rounding, 2^-17 relative). Used once per vertex, never per pixel.
+//   - NormalMatrix: normals transform by the inverse transpose of M; only its direction matters, so it is
+//     stored scaled to fit q2_30 and the result is renormalised.
+//   - The host composes model and view into one Affine (object space -> view space) and quantizes it;
+//     constant transforms can be made by the compiler with affine() / normal_matrix().
+#pragma once
+
+#include <cstdint>
+
+#include "glint/detail/integer.hpp"
+#include "glint/fixed.hpp"
+#include "glint/vec3.hpp"
+
+namespace glint {
+
+struct Affine {
+    q16_16 m[3][3] = {};
+    Vec3<q20_12> t{};
+};
+
+struct NormalMatrix {
+    q2_30 m[3][3] = {};
+};
+
+namespace detail {
+template <typename Out, typename MatT, typename InT>
+constexpr Out row_dot(const MatT (&row)[3], const Vec3<InT>& v, std::int64_t offset_raw, int shift) {
+    // Each product >> 2 first, so three of them cannot overflow whatever the inputs (as in dot()).
+    const std::int64_t s = ((std::int64_t{row[0].raw} * v.x.raw) >> 2) + ((std::int64_t{row[1].raw} * v.y.raw) >> 2) +
+                           ((std::int64_t{row[2].raw} * v.z.raw) >> 2);
+    return Out::from_raw(saturate<typename Out::rep>(round_shift(s, shift - 2) + offset_raw));
+}
+}  // namespace detail
+
+constexpr Vec3<q20_12> apply(const Affine& a, const Vec3<q20_12>& p) {
+    return {detail::row_dot<q20_12>(a.m[0], p, a.t.x.raw, 16), detail::row_dot<q20_12>(a.m[1], p, a.t.y.raw, 16),
+            detail::row_dot<q20_12>(a.m[2], p, a.t.z.raw, 16)};
+}
+
+// Direction of the transformed normal (unit length; zero for the zero normal).
+constexpr Vec3<q2_30> apply(const NormalMatrix& a, const Vec3<q2_30>& n) {
+    const Vec3<q2_30> raw{detail::row_dot<q2_30>(a.m[0], n, 0, 30), detail::row_dot<q2_30>(a.m[1], n, 0, 30),
+                          detail::row_dot<q2_30>(a.m[2], n, 0, 30)};
+    return normalize(raw);
+}
+
+}  // namespace glint
