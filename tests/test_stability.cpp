@@ -68,7 +68,7 @@ struct Scene {
         double fixed, judge;  // channel 0, in 8-bit units; the judge clamped to [0, 255]
         double error() const { return std::fabs(fixed - judge); }
     };
-    Result shade(Vec3<q20_12> p, Vec3<q2_30> n, Vec3<q20_12> eye) const {
+    Result shade(Vec3<q16_16> p, Vec3<q2_30> n, Vec3<q16_16> eye) const {
         const auto f = illuminate(SurfacePoint<q2_30>{p, n}, eye, m, set);
         const auto j = ref::illuminate({real(p.x), real(p.y), real(p.z)}, {real(n.x), real(n.y), real(n.z)},
                                        {real(eye.x), real(eye.y), real(eye.z)}, rm, ambient, lights);
@@ -93,9 +93,9 @@ Light point(double x, double y, double z, double ip, double a = 1, double b = 0,
     return L;
 }
 
-const Vec3<q20_12> origin{};
+const Vec3<q16_16> origin{};
 const Vec3<q2_30> up = unit_vector<q2_30>(0, 0, 1);
-Vec3<q20_12> at(double x, double y, double z) { return quantize3<q20_12>(x, y, z); }
+Vec3<q16_16> at(double x, double y, double z) { return quantize3<q16_16>(x, y, z); }
 
 void record(const char* name, const Scene::Result& r, const char* expected) {
     char b[200];

@@ -150,14 +150,14 @@ void run_cases(const ModelOptions& o, ErrorStats& s) {
         Material m;
 
         // Surface point, normal (sometimes not unit), eye.
-        const auto p = quantize3<q20_12>(g.uniform(-8, 8), g.uniform(-8, 8), g.uniform(-8, 8));
+        const auto p = quantize3<q16_16>(g.uniform(-8, 8), g.uniform(-8, 8), g.uniform(-8, 8));
         const ref::V3 n_dir = random_unit(g);
         const double n_len = g.chance(0.7) ? 1.0 : g.uniform(0.3, 1.7);
         const Vec3<Dir> normal = quantize3<Dir>(n_len * n_dir.x, n_len * n_dir.y, n_len * n_dir.z);
         const ref::V3 nq = unit3(real3(normal));
         const ref::V3 v_dir = g.chance(0.8) ? perturb(g, nq, g.uniform(0, 1.5)) : random_unit(g);
         const double eye_dist = g.log_uniform(0.5, 200);
-        const auto eye = quantize3<q20_12>(real(p.x) + eye_dist * v_dir.x, real(p.y) + eye_dist * v_dir.y,
+        const auto eye = quantize3<q16_16>(real(p.x) + eye_dist * v_dir.x, real(p.y) + eye_dist * v_dir.y,
                                            real(p.z) + eye_dist * v_dir.z);
         const ref::V3 vq = unit3(add(real3(eye), mul(-1, real3(p))));
 

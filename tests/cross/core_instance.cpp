@@ -43,12 +43,12 @@ const Material& pick(unsigned which) { return *materials[which != 0u ? 1 : 0]; }
 
 extern "C" {
 
-void glint_cross_illuminate_q2_30(const glint::SurfacePoint<glint::q2_30>* s, const glint::Vec3<glint::q20_12>* eye,
+void glint_cross_illuminate_q2_30(const glint::SurfacePoint<glint::q2_30>* s, const glint::Vec3<glint::q16_16>* eye,
                                   unsigned which, glint::Rgb<glint::u1_15>* out) {
     *out = glint::illuminate<glint::q2_30>(*s, *eye, pick(which), lights);
 }
 
-void glint_cross_illuminate_q2_14(const glint::SurfacePoint<glint::q2_14>* s, const glint::Vec3<glint::q20_12>* eye,
+void glint_cross_illuminate_q2_14(const glint::SurfacePoint<glint::q2_14>* s, const glint::Vec3<glint::q16_16>* eye,
                                   unsigned which, glint::Rgb<glint::u1_15>* out) {
     *out = glint::illuminate<glint::q2_14>(*s, *eye, pick(which), lights);
 }

@@ -2,7 +2,7 @@
 // the near and far planes and an x/y guard band, back-face culling, viewport mapping.
 //
 // Conventions
-//   - View space: camera at the origin looking down -z, y up, positions in q20_12. d = -z is the view depth.
+//   - View space: camera at the origin looking down -z, y up, positions in q16_16. d = -z is the view depth.
 //   - Perspective: x_c = sx·x, y_c = sy·y, w = d (sx = f/aspect, sy = f, f = 1/tan(fov_y/2)).
 //     Orthographic: x_c = sx·x, y_c = sy·y, w = 1 (sx = 2/width, sy = 2/height of the view volume).
 //     Inside: near <= d <= far and |x_c|, |y_c| <= G·w with the guard band G = 8 (the visible screen is
@@ -33,13 +33,13 @@ namespace glint {
 struct Projection {
     bool perspective = true;
     q16_16 sx = q16_16::one(), sy = q16_16::one();
-    q20_12 near = q20_12::from_raw(1 << 10), far = q20_12::from_raw(100 << 12);
+    q16_16 near = q16_16::from_raw(1 << 14), far = q16_16::from_raw(100 << 16);
 };
 
 struct ClipVertex {
-    std::int64_t x = 0, y = 0;  // clip space, q20_12 units
-    std::int64_t w = 0;         // q20_12 units
-    std::int64_t d = 0;         // view depth, q20_12 units
+    std::int64_t x = 0, y = 0;  // clip space, q16_16 units
+    std::int64_t w = 0;         // q16_16 units
+    std::int64_t d = 0;         // view depth, q16_16 units
     q2_30 b[3] = {};            // weights of the source triangle's corners
 };
 
@@ -51,12 +51,12 @@ struct ScreenTriangle {
 
 inline constexpr std::int64_t guard_band = 8;
 
-constexpr ClipVertex to_clip(const Projection& p, const Vec3<q20_12>& v, int corner) {
+constexpr ClipVertex to_clip(const Projection& p, const Vec3<q16_16>& v, int corner) {
     ClipVertex c;
     c.x = detail::round_shift(std::int64_t{p.sx.raw} * v.x.raw, 16);
     c.y = detail::round_shift(std::int64_t{p.sy.raw} * v.y.raw, 16);
     c.d = -std::int64_t{v.z.raw};
-    c.w = p.perspective ? c.d : (std::int64_t{1} << 12);
+    c.w = p.perspective ? c.d : (std::int64_t{1} << 16);
     c.b[corner] = q2_30::one();
     return c;
 }

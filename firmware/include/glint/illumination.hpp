@@ -3,6 +3,8 @@
 //   I = Ia·ka + Σ_i f_att,i · Ip,i · [ kd·(N·Li) + ks·(Ri·V)^n ]        per channel r, g, b
 //
 // Conventions
+//   - Surface points and the eye are q16_16 (directions to them keep 2^-16-unit precision, which the
+//     highlight needs); light positions are q20_12 (range: a light 10^5 units away).
 //   - N is normalised here (any non-zero length is fine; the zero normal leaves only the ambient term).
 //     L_i and V are unit vectors toward the light and the eye, computed from positions (point and spot lights,
 //     eye point) or given (directional lights). Diffuse and specular only where N·L > 0; the power only where
@@ -41,7 +43,7 @@ struct LightSet {
 
 template <typename Dir = q2_30>
 struct SurfacePoint {
-    Vec3<q20_12> position{};
+    Vec3<q16_16> position{};
     Vec3<Dir> normal{};
 };
 
@@ -61,7 +63,7 @@ struct LightTerms {
 };
 
 template <typename Dir>
-constexpr LightTerms light_terms(const Light& light, const Vec3<q20_12>& p, const Vec3<Dir>& n, const Vec3<Dir>& v,
+constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, const Vec3<Dir>& n, const Vec3<Dir>& v,
                                  bool has_view, const Material& m) {
     LightTerms out{u1_15::zero(), u1_15::zero(), u1_15::one(), false};
     Vec3<Dir> l{};
@@ -104,7 +106,7 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q20_12>& p, cons
 
 // Intensity reflected toward the eye at point s, per channel in [0, 1].
 template <typename Dir = q2_30, int MaxLights>
-constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q20_12>& eye, const Material& m,
+constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
                                 const LightSet<MaxLights>& lights) {
     Rgb<u8_24> acc{};
     for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);

@@ -1,7 +1,8 @@
 // glint/light.hpp — light sources: directional, point and spot.
 //
 // Conventions
-//   - Right-handed scene space, positions in q20_12 scene units. The same space for surface points and eye.
+//   - Right-handed scene space (view space for the renderer). Light positions in q20_12 scene units (range:
+//     ±524288); surface points and the eye are q16_16 in the same space (illumination.hpp).
 //   - Directional: `direction` is the unit vector from the surface toward the light (the lecture's L); f_att = 1.
 //   - Point: `position`; L = normalize(position - P); attenuated by `attenuation` at d = |position - P|.
 //   - Spot: a point light plus a unit `direction` (the beam axis, pointing away from the light), a cut-off

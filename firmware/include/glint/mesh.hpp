@@ -1,7 +1,7 @@
 // glint/mesh.hpp — indexed triangle meshes, as views of caller-owned arrays.
 //
 // Conventions
-//   - Positions in q20_12 model units; triangles are three 16-bit vertex indices, counter-clockwise seen from
+//   - Positions in q16_16 model units; triangles are three 16-bit vertex indices, counter-clockwise seen from
 //     the front (outside). Polygons are triangulated before they get here (fans, by the loader or baker).
 //   - Normals are optional. Either one per vertex (normal_index == nullptr: corner k of triangle t uses
 //     normals[index[3t + k]]), or per corner through normal_index (3 per triangle), which is how a crease
@@ -18,14 +18,14 @@
 namespace glint {
 
 struct MeshView {
-    const Vec3<q20_12>* positions = nullptr;
+    const Vec3<q16_16>* positions = nullptr;
     std::uint16_t vertex_count = 0;
     const std::uint16_t* index = nullptr;  // 3 per triangle
     std::uint16_t triangle_count = 0;
     const Vec3<q2_30>* normals = nullptr;          // optional
     const std::uint16_t* normal_index = nullptr;   // optional: 3 per triangle into normals
 
-    constexpr const Vec3<q20_12>& corner_position(std::uint32_t t, std::uint32_t k) const {
+    constexpr const Vec3<q16_16>& corner_position(std::uint32_t t, std::uint32_t k) const {
         return positions[index[3 * t + k]];
     }
     constexpr bool has_normals() const { return normals != nullptr; }
@@ -37,13 +37,13 @@ struct MeshView {
 namespace detail {
 
 // (p1 - p0) × (p2 - p0), with the edges first shifted right (exactly `shift` bits in total) so the products
-// fit 64 bits for any q20_12 input: the true cross product is this one times 2^shift (in q20_12² units).
+// fit 64 bits for any q16_16 input: the true cross product is this one times 2^shift (in q16_16² units).
 struct TriangleCross {
     std::int64_t x = 0, y = 0, z = 0;
     int shift = 0;
 };
 
-constexpr TriangleCross triangle_cross(const Vec3<q20_12>& p0, const Vec3<q20_12>& p1, const Vec3<q20_12>& p2) {
+constexpr TriangleCross triangle_cross(const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) {
     std::int64_t a[3] = {std::int64_t{p1.x.raw} - p0.x.raw, std::int64_t{p1.y.raw} - p0.y.raw, std::int64_t{p1.z.raw} - p0.z.raw};
     std::int64_t b[3] = {std::int64_t{p2.x.raw} - p0.x.raw, std::int64_t{p2.y.raw} - p0.y.raw, std::int64_t{p2.z.raw} - p0.z.raw};
     TriangleCross c;
@@ -62,7 +62,7 @@ constexpr TriangleCross triangle_cross(const Vec3<q20_12>& p0, const Vec3<q20_12
 }
 
 // The unit normal of a triangle's plane (counter-clockwise front), zero when degenerate.
-constexpr Vec3<q2_30> face_normal(const Vec3<q20_12>& p0, const Vec3<q20_12>& p1, const Vec3<q20_12>& p2) {
+constexpr Vec3<q2_30> face_normal(const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) {
     const TriangleCross c = triangle_cross(p0, p1, p2);
     return normalize_raw<q2_30, std::int64_t>(c.x, c.y, c.z, 0).direction;
 }

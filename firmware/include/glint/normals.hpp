@@ -69,7 +69,7 @@ constexpr Wide3 cross30(const Vec3<q2_30>& a, const Vec3<q2_30>& b) {
             (std::int64_t{a.x.raw} * b.y.raw - std::int64_t{a.y.raw} * b.x.raw) >> 30};
 }
 
-// Twice the area of triangle t as mantissa · 2^exponent (q20_12² units).
+// Twice the area of triangle t as mantissa · 2^exponent (q16_16² units).
 constexpr Length doubled_area(const MeshView& mesh, std::uint32_t t) {
     const TriangleCross c = triangle_cross(mesh.corner_position(t, 0), mesh.corner_position(t, 1), mesh.corner_position(t, 2));
     Length l = normalize_raw<q2_30, std::int64_t>(c.x, c.y, c.z, 0).length;

@@ -49,7 +49,7 @@ struct RenderTarget {
 
 // One entry per mesh vertex, supplied by the caller.
 struct VertexScratch {
-    Vec3<q20_12> position;  // view space
+    Vec3<q16_16> position;  // view space
 };
 
 namespace detail {
@@ -63,7 +63,7 @@ constexpr std::int64_t blend(const q2_30 (&w)[3], std::int64_t v0, std::int64_t 
 struct Corner {
     Rgb<u1_15> colour;      // gouraud
     Vec3<q2_30> normal;     // phong
-    Vec3<q20_12> position;  // phong
+    Vec3<q16_16> position;  // phong
 };
 
 template <typename T>
@@ -84,81 +84,100 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 
 }  // namespace detail
 
+// The geometry stage for one mesh: transforms every vertex into view space (scratch), culls back faces,
+// clips to the view volume and snaps to the screen. For each resulting screen triangle calls
+// fn(source_triangle, face_normal, clip, screen), where clip[k] carries vertex k's weights of the source
+// triangle's corners and its w. A triangle cut by clipping yields several screen triangles, one after the
+// other. The reference renderer walks the same triangles, so both cover the same pixels.
+template <typename Fn>
+constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
+                                        int width, int height, VertexScratch* scratch, Fn&& fn) {
+    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i) scratch[i].position = apply(model_view, mesh.positions[i]);
+    for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
+        const Vec3<q16_16>& p0 = scratch[mesh.index[3 * t]].position;
+        const Vec3<q16_16>& p1 = scratch[mesh.index[3 * t + 1]].position;
+        const Vec3<q16_16>& p2 = scratch[mesh.index[3 * t + 2]].position;
+        const Vec3<q2_30> face = detail::face_normal(p0, p1, p2);
+        if (is_zero(face)) continue;
+        if (cull_backfaces) {
+            const std::int64_t facing = proj.perspective ? (std::int64_t{face.x.raw} * p0.x.raw + std::int64_t{face.y.raw} * p0.y.raw +
+                                                            std::int64_t{face.z.raw} * p0.z.raw)
+                                                         : -std::int64_t{face.z.raw};
+            if (facing >= 0) continue;
+        }
+        const ClipVertex cv[3] = {to_clip(proj, p0, 0), to_clip(proj, p1, 1), to_clip(proj, p2, 2)};
+        ClipVertex poly[9];
+        const int n = clip_triangle(proj, cv, poly);
+        for (int f = 1; f + 1 < n; ++f) {
+            const ClipVertex* clip[3] = {&poly[0], &poly[f], &poly[f + 1]};
+            ScreenVertex sv[3];
+            for (int k = 0; k < 3; ++k) sv[k] = to_screen(proj, *clip[k], width, height);
+            fn(t, face, clip, sv);
+        }
+    }
+}
+
+// Perspective-correct weights from screen-space ones: λ_k / w_k renormalised (inv_w_k ∝ 1/w_k, q2_30).
+constexpr void correct_perspective(q2_30 (&l)[3], const std::int64_t (&inv_w)[3]) {
+    std::int64_t q[3], sum = 0;
+    for (int k = 0; k < 3; ++k) sum += q[k] = detail::round_shift(std::int64_t{l[k].raw} * inv_w[k], 30);
+    if (sum <= 0) return;
+    for (int k = 0; k < 3; ++k) l[k] = q2_30::from_raw(static_cast<std::int32_t>((q[k] << 30) / sum));
+}
+
 template <typename Format, int MaxLights>
 constexpr void render(const RenderObject& obj, const Projection& proj, const LightSet<MaxLights>& lights,
                       const RenderTarget<Format>& target, VertexScratch* scratch) {
     const MeshView& mesh = obj.mesh;
     const Material& mat = *obj.material;
-    const Vec3<q20_12> eye{};
-    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i) scratch[i].position = apply(obj.model_view, mesh.positions[i]);
+    const Vec3<q16_16> eye{};
+    std::uint32_t shaded = 0xFFFFFFFFu;  // the source triangle whose corners are in `corner`
+    detail::Corner corner[3];
+    Rgb<u1_15> flat_colour{};
 
-    for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
-        const Vec3<q20_12>* p[3] = {&scratch[mesh.index[3 * t]].position, &scratch[mesh.index[3 * t + 1]].position,
-                                    &scratch[mesh.index[3 * t + 2]].position};
-        const Vec3<q2_30> face = detail::face_normal(*p[0], *p[1], *p[2]);
-        if (is_zero(face)) continue;
-        if (obj.cull_backfaces) {
-            const std::int64_t facing = proj.perspective ? (std::int64_t{face.x.raw} * p[0]->x.raw + std::int64_t{face.y.raw} * p[0]->y.raw +
-                                                            std::int64_t{face.z.raw} * p[0]->z.raw)
-                                                         : -std::int64_t{face.z.raw};
-            if (facing >= 0) continue;
-        }
-
-        // Shading inputs at the three corners.
-        detail::Corner corner[3];
-        Rgb<u1_15> flat_colour{};
-        if (obj.shading == Shading::flat) {
-            const Vec3<q20_12> centroid{
-                q20_12::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->x.raw} + p[1]->x.raw + p[2]->x.raw) / 3)),
-                q20_12::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->y.raw} + p[1]->y.raw + p[2]->y.raw) / 3)),
-                q20_12::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->z.raw} + p[1]->z.raw + p[2]->z.raw) / 3))};
-            flat_colour = illuminate(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
-        } else {
-            for (std::uint32_t k = 0; k < 3; ++k) {
-                const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
-                corner[k].normal = n;
-                corner[k].position = *p[k];
-                if (obj.shading == Shading::gouraud) corner[k].colour = illuminate(SurfacePoint<q2_30>{*p[k], n}, eye, mat, lights);
-            }
-        }
-
-        ClipVertex cv[3] = {to_clip(proj, *p[0], 0), to_clip(proj, *p[1], 1), to_clip(proj, *p[2], 2)};
-        ClipVertex poly[9];
-        const int n = clip_triangle(proj, cv, poly);
-        for (int f = 1; f + 1 < n; ++f) {
-            const ClipVertex* tri[3] = {&poly[0], &poly[f], &poly[f + 1]};
-            ScreenVertex sv[3];
-            detail::Corner c[3];
-            std::int64_t w[3];
-            for (int k = 0; k < 3; ++k) {
-                sv[k] = to_screen(proj, *tri[k], target.frame.width, target.frame.height);
-                if (obj.shading != Shading::flat) c[k] = detail::blend_corner(tri[k]->b, corner);
-                w[k] = tri[k]->w > 0 ? tri[k]->w : 1;
-            }
-            // Perspective correction: weights ∝ λ_k / w_k, with 1/w_k scaled by the smallest w (only ratios count).
-            std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
-            if (obj.perspective_correct && proj.perspective) {
-                const std::int64_t wmin = w[0] < w[1] ? (w[0] < w[2] ? w[0] : w[2]) : (w[1] < w[2] ? w[1] : w[2]);
-                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / w[k];
-            }
-            rasterize(sv, target.frame.width, target.frame.height, target.depth, [&](const Fragment& fr) {
-                Rgb<u1_15> colour = flat_colour;
-                if (obj.shading != Shading::flat) {
-                    q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
-                    if (obj.perspective_correct && proj.perspective) {
-                        std::int64_t q[3], sum = 0;
-                        for (int k = 0; k < 3; ++k) sum += q[k] = detail::round_shift(std::int64_t{l[k].raw} * inv_w[k], 30);
-                        if (sum > 0)
-                            for (int k = 0; k < 3; ++k) l[k] = q2_30::from_raw(static_cast<std::int32_t>((q[k] << 30) / sum));
-                    }
-                    const detail::Corner here = detail::blend_corner(l, c);
-                    colour = obj.shading == Shading::gouraud ? here.colour
-                                                             : illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+    for_each_screen_triangle(mesh, obj.model_view, proj, obj.cull_backfaces, target.frame.width, target.frame.height, scratch,
+                             [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
+        if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
+            shaded = t;
+            const Vec3<q16_16>* p[3] = {&scratch[mesh.index[3 * t]].position, &scratch[mesh.index[3 * t + 1]].position,
+                                        &scratch[mesh.index[3 * t + 2]].position};
+            if (obj.shading == Shading::flat) {
+                Vec3<q16_16> centroid;
+                centroid.x = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->x.raw} + p[1]->x.raw + p[2]->x.raw) / 3));
+                centroid.y = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->y.raw} + p[1]->y.raw + p[2]->y.raw) / 3));
+                centroid.z = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->z.raw} + p[1]->z.raw + p[2]->z.raw) / 3));
+                flat_colour = illuminate(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
+            } else {
+                for (std::uint32_t k = 0; k < 3; ++k) {
+                    const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
+                    corner[k].normal = n;
+                    corner[k].position = *p[k];
+                    if (obj.shading == Shading::gouraud) corner[k].colour = illuminate(SurfacePoint<q2_30>{*p[k], n}, eye, mat, lights);
                 }
-                Format::store(target.frame.at(fr.x, fr.y), colour);
-            });
+            }
         }
-    }
+        detail::Corner c[3];
+        std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
+        const bool correct = obj.perspective_correct && proj.perspective && obj.shading != Shading::flat;
+        if (obj.shading != Shading::flat)
+            for (int k = 0; k < 3; ++k) c[k] = detail::blend_corner(clip[k]->b, corner);
+        if (correct) {
+            std::int64_t wmin = clip[0]->w;
+            for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
+            for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
+        }
+        rasterize(sv, target.frame.width, target.frame.height, target.depth, [&](const Fragment& fr) {
+            Rgb<u1_15> colour = flat_colour;
+            if (obj.shading != Shading::flat) {
+                q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
+                if (correct) correct_perspective(l, inv_w);
+                const detail::Corner here = detail::blend_corner(l, c);
+                colour = obj.shading == Shading::gouraud ? here.colour
+                                                         : illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+            }
+            Format::store(target.frame.at(fr.x, fr.y), colour);
+        });
+    });
 }
 
 }  // namespace glint

@@ -1,9 +1,9 @@
 // glint/transform.hpp — affine transforms of positions and of normals.
 //
 // Conventions
-//   - Affine: p' = M·p + t with M's elements in q16_16 (rotation, scale up to 32767, shear) and t in q20_12.
-//     Positions are q20_12; each product is 64-bit and rounded once per component (error <= 1.5 LSB of
-//     q20_12 plus M's own rounding, 2^-17 relative). Used once per vertex, never per pixel.
+//   - Affine: p' = M·p + t with M's elements in q16_16 (rotation, scale up to 32767, shear) and t in q16_16.
+//     Positions are q16_16; each product is 64-bit and rounded once per component (error <= 1.5 LSB of
+//     q16_16 plus M's own rounding, 2^-17 relative). Used once per vertex, never per pixel.
 //   - NormalMatrix: normals transform by the inverse transpose of M; only its direction matters, so it is
 //     stored scaled to fit q2_30 and the result is renormalised.
 //   - The host composes model and view into one Affine (object space -> view space) and quantizes it;
@@ -20,7 +20,7 @@ namespace glint {
 
 struct Affine {
     q16_16 m[3][3] = {};
-    Vec3<q20_12> t{};
+    Vec3<q16_16> t{};
 };
 
 struct NormalMatrix {
@@ -37,9 +37,9 @@ constexpr Out row_dot(const MatT (&row)[3], const Vec3<InT>& v, std::int64_t off
 }
 }  // namespace detail
 
-constexpr Vec3<q20_12> apply(const Affine& a, const Vec3<q20_12>& p) {
-    return {detail::row_dot<q20_12>(a.m[0], p, a.t.x.raw, 16), detail::row_dot<q20_12>(a.m[1], p, a.t.y.raw, 16),
-            detail::row_dot<q20_12>(a.m[2], p, a.t.z.raw, 16)};
+constexpr Vec3<q16_16> apply(const Affine& a, const Vec3<q16_16>& p) {
+    return {detail::row_dot<q16_16>(a.m[0], p, a.t.x.raw, 16), detail::row_dot<q16_16>(a.m[1], p, a.t.y.raw, 16),
+            detail::row_dot<q16_16>(a.m[2], p, a.t.z.raw, 16)};
 }
 
 // Direction of the transformed normal (unit length; zero for the zero normal).

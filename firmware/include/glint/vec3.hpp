@@ -143,13 +143,18 @@ constexpr Vec3<T> normalize(const Vec3<T>& v) {
     return detail::normalize_raw<T>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
 }
 
-// Direction in format Dir from a to b, and the distance |b - a|; positions in any signed 32-bit format.
-template <typename Dir, typename P>
-constexpr DirectionAndLength<Dir> direction_between(const Vec3<P>& a, const Vec3<P>& b) {
-    static_assert(sizeof(typename P::rep) == 4 && P::is_signed, "positions are signed 32-bit fixed point");
-    // The 33-bit differences are exact in int64.
-    return detail::normalize_raw<Dir, std::int64_t>(std::int64_t{b.x.raw} - a.x.raw, std::int64_t{b.y.raw} - a.y.raw,
-                                                    std::int64_t{b.z.raw} - a.z.raw, P::frac_bits);
+// Direction in format Dir from a to b, and the distance |b - a|; positions in signed 32-bit formats, not
+// necessarily the same (a surface point in q16_16, a light in q20_12).
+template <typename Dir, typename PA, typename PB>
+constexpr DirectionAndLength<Dir> direction_between(const Vec3<PA>& a, const Vec3<PB>& b) {
+    static_assert(sizeof(typename PA::rep) == 4 && PA::is_signed && sizeof(typename PB::rep) == 4 && PB::is_signed,
+                  "positions are signed 32-bit fixed point");
+    // Both on the finer scale; the differences (at most 33 + 8 bits) are exact in int64.
+    constexpr int f = PA::frac_bits > PB::frac_bits ? PA::frac_bits : PB::frac_bits;
+    auto up_a = [](std::int64_t r) { return r * (std::int64_t{1} << (f - PA::frac_bits)); };
+    auto up_b = [](std::int64_t r) { return r * (std::int64_t{1} << (f - PB::frac_bits)); };
+    return detail::normalize_raw<Dir, std::int64_t>(up_b(b.x.raw) - up_a(a.x.raw), up_b(b.y.raw) - up_a(a.y.raw),
+                                                    up_b(b.z.raw) - up_a(a.z.raw), f);
 }
 
 // Mirror of L about N for unit N: R = 2N(N·L) - L.

@@ -41,7 +41,7 @@ Vec3<T> quantize3(double x, double y, double z, const char* what = "vector") {
 // uses only IEEE double + - * /, which constant evaluation rounds exactly like the host FPU).
 inline PowerTable<> power_table_at_run_time(double n) {
     if (!(n >= 1.0 && n <= 1e6)) throw std::out_of_range("specular exponent n = " + std::to_string(n) + " is outside [1, 1e6]");
-    return detail::make_power_table<128>(n);
+    return glint::detail::make_power_table<128>(n);
 }
 
 }  // namespace glint::sim

@@ -1,0 +1,85 @@
+// The scene drawn by glint's fixed-point core, exactly as firmware would draw it.
+#include <cstring>
+
+#include "glint/pixel_format.hpp"
+#include "glint/render.hpp"
+#include "glint_sim/quantize.hpp"
+#include "prepare.hpp"
+
+namespace glint::sim {
+
+namespace detail {
+
+// Keeps the shaded colour itself (u1_15 per channel) so the host can derive every pixel format from it.
+struct Capture {
+    static constexpr int bytes = 6;
+    static void store(std::uint8_t* p, Rgb<u1_15> c) {
+        const std::uint16_t v[3] = {c.r.raw, c.g.raw, c.b.raw};
+        std::memcpy(p, v, sizeof v);
+    }
+    static Rgb<u1_15> load(const std::uint8_t* p) {
+        std::uint16_t v[3];
+        std::memcpy(v, p, sizeof v);
+        return {u1_15::from_raw(v[0]), u1_15::from_raw(v[1]), u1_15::from_raw(v[2])};
+    }
+};
+
+// One pixel in the scene's pixel format, expanded back to 8-bit RGB (what the panel would show).
+void to_display(PixelFormat f, Rgb<u1_15> c, std::uint8_t* rgb) {
+    std::uint8_t stored[3];
+    Rgb<u1_15> shown = c;
+    if (f == PixelFormat::rgb565) {
+        Rgb565::store(stored, c);
+        shown = Rgb565::load(stored);
+    } else if (f == PixelFormat::grey8) {
+        Grey8::store(stored, c);
+        shown = Grey8::load(stored);
+    }
+    Rgb888::store(rgb, shown);
+}
+
+Rgb<u1_15> background(const Scene& s) {
+    return {quantize<u1_15>(s.background[0]), quantize<u1_15>(s.background[1]), quantize<u1_15>(s.background[2])};
+}
+
+}  // namespace detail
+
+Image render_fixed(const Scene& scene, const RenderOptions& options) {
+    const detail::PreparedScene ps = detail::prepare(scene, options);
+    const int w = ps.width, h = ps.height;
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    std::vector<std::uint8_t> capture(n * 6, 0xFF);  // 0xFFFF marks "not drawn" (colours never exceed 32768)
+    std::vector<std::uint16_t> depth(n, 0xFFFF);
+    RenderTarget<detail::Capture> target{{capture.data(), w, h, w * 6}, depth.data()};
+    for (const detail::PreparedObject& o : ps.objects) {
+        RenderObject ro;
+        ro.mesh = o.view();
+        ro.model_view = o.model_view;
+        ro.normal_matrix = o.normal_matrix;
+        ro.material = &o.material;
+        ro.shading = o.core_shading();
+        ro.cull_backfaces = o.desc->cull_backfaces;
+        ro.perspective_correct = o.desc->perspective_correct;
+        std::vector<VertexScratch> scratch(o.positions.size());
+        render(ro, ps.projection, ps.lights, target, scratch.data());
+    }
+
+    Image img;
+    img.width = w;
+    img.height = h;
+    img.format = scene.format;
+    img.shade.resize(n * 3);
+    img.pixels.resize(n * 3);
+    img.covered.resize(n);
+    const Rgb<u1_15> bg = detail::background(scene);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Rgb<u1_15> c = detail::Capture::load(&capture[i * 6]);
+        const bool drawn = c.r.raw != 0xFFFF;
+        img.covered[i] = drawn ? 1 : 0;
+        Rgb888::store(&img.shade[i * 3], drawn ? c : bg);
+        detail::to_display(scene.format, drawn ? c : bg, &img.pixels[i * 3]);
+    }
+    return img;
+}
+
+}  // namespace glint::sim

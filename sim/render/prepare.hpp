@@ -1,0 +1,59 @@
+// sim/render/prepare.hpp — a Scene turned into the fixed-point data glint's core draws (internal to sim/).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "glint/illumination.hpp"
+#include "glint/render.hpp"
+#include "glint_sim/render.hpp"
+#include "glint_sim/scene.hpp"
+
+namespace glint::sim::detail {
+
+inline constexpr int max_lights = 32;  // the simulator's compile-time bound on lights per scene
+
+using M3 = std::array<Real3, 3>;
+
+struct PreparedObject {
+    const ObjectDesc* desc = nullptr;
+    Shading shading = Shading::gouraud;
+    std::vector<Vec3<q16_16>> positions;     // object space
+    std::vector<std::uint16_t> index;
+    std::vector<Vec3<q2_30>> corner_normals;  // 3 per triangle
+    std::vector<std::uint16_t> corner_index;  // identity: corner c uses corner_normals[c]
+    Affine model_view;
+    NormalMatrix normal_matrix;
+    Material material;
+    std::unique_ptr<PowerTable<>> shininess;
+    M3 mv_linear{};   // the quantized model_view, in double
+    Real3 mv_translate{};
+    MeshView view() const;
+    glint::Shading core_shading() const;
+};
+
+struct PreparedScene {
+    int width = 0, height = 0;
+    Projection projection;
+    LightSet<max_lights> lights;  // view space
+    std::vector<std::unique_ptr<PowerTable<>>> falloff_tables;
+    std::vector<PreparedObject> objects;
+    M3 view_linear{};  // world -> view, double, for the reference's lights
+    Real3 view_translate{};
+};
+
+PreparedScene prepare(const Scene& scene, const RenderOptions& options);
+
+// Small double-precision linear algebra shared by prepare() and the reference renderer.
+Real3 mul(const M3& m, const Real3& v);
+M3 mul(const M3& a, const M3& b);
+Real3 sub3(const Real3& a, const Real3& b);
+Real3 add3(const Real3& a, const Real3& b);
+Real3 scale3(double k, const Real3& a);
+double dot3(const Real3& a, const Real3& b);
+Real3 cross3(const Real3& a, const Real3& b);
+Real3 normalized(const Real3& a);
+M3 inverse_transpose(const M3& m);
+
+}  // namespace glint::sim::detail
