@@ -22,6 +22,27 @@ glint_test(test_power_table)
 glint_test(test_attenuation)
 glint_test(test_illumination)
 glint_test(test_stability)
+glint_test(test_raster)
+glint_test(test_images)
+glint_test(test_normals)
+target_link_libraries(test_normals PRIVATE glint_scene)
+
+# glint-sim on every bad scene file: exit code 2, the file named, nothing written.
+file(GLOB bad_scenes ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.toml)
+foreach(scene IN LISTS bad_scenes)
+  get_filename_component(name ${scene} NAME_WE)
+  add_test(NAME cli.bad_scene.${name}
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:glint-sim> -DSCENE=${scene}
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${name}.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scene.cmake)
+endforeach()
+add_test(NAME cli.missing_scene_file
+         COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:glint-sim> -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/data/bad/does_not_exist.toml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_missing.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scene.cmake)
+target_link_libraries(test_images PRIVATE glint_render)
+target_compile_definitions(test_images PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
+glint_test(test_scene_file)
+target_link_libraries(test_scene_file PRIVATE glint_scene)
+target_compile_definitions(test_scene_file PRIVATE GLINT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Every public header compiles on its own (and twice: include guards), with the project's warnings.
 file(GLOB_RECURSE GLINT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/firmware/include
@@ -36,6 +57,10 @@ endforeach()
 add_library(glint_headers_standalone OBJECT ${header_sources})
 target_link_libraries(glint_headers_standalone PRIVATE glint::core)
 glint_warnings(glint_headers_standalone)
+
+if(TARGET glint_render)
+  add_subdirectory(bench)
+endif()
 
 if(GLINT_CROSS_CHECK)
   add_subdirectory(cross)

@@ -82,6 +82,9 @@ Vec3<T> vec(const Scene& s, const Real3& v, const std::string& what) {
 }  // namespace
 
 MeshView PreparedObject::view() const {
+    if (!vertex_normals.empty())
+        return {positions.data(), static_cast<std::uint16_t>(positions.size()), index.data(),
+                static_cast<std::uint16_t>(index.size() / 3), vertex_normals.data(), nullptr};
     return {positions.data(), static_cast<std::uint16_t>(positions.size()), index.data(),
             static_cast<std::uint16_t>(index.size() / 3), corner_normals.data(), corner_index.data()};
 }
@@ -180,6 +183,23 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
                                                                        : NormalWeighting::angle;
             estimate_normals(view, w, fit<q2_30>(scene, std::cos(rad(desc.crease)), name + ".crease"),
                              {offsets.data(), faces.data(), face_normals.data(), weights.data()}, o.corner_normals.data());
+        }
+
+        // Smooth meshes have one normal per vertex: keep them per vertex (Gouraud then shades per vertex).
+        {
+            std::vector<Vec3<q2_30>> per_vertex(o.positions.size());
+            std::vector<bool> seen(o.positions.size(), false);
+            bool same = true;
+            for (std::size_t c = 0; c < corners && same; ++c) {
+                const std::uint16_t v = o.index[c];
+                if (!seen[v]) {
+                    seen[v] = true;
+                    per_vertex[v] = o.corner_normals[c];
+                } else {
+                    same = per_vertex[v] == o.corner_normals[c];
+                }
+            }
+            if (same) o.vertex_normals = std::move(per_vertex);
         }
 
         // Model: scale, rotate x, y, z, translate; then the turntable spin about world y and the tilt about x.

@@ -22,7 +22,8 @@ struct PreparedObject {
     std::vector<Vec3<q16_16>> positions;     // object space
     std::vector<std::uint16_t> index;
     std::vector<Vec3<q2_30>> corner_normals;  // 3 per triangle
-    std::vector<std::uint16_t> corner_index;  // identity: corner c uses corner_normals[c]
+    std::vector<std::uint16_t> corner_index;  // corner c uses corner_normals[corner_index[c]]
+    std::vector<Vec3<q2_30>> vertex_normals;  // when every corner of each vertex has the same normal
     Affine model_view;
     NormalMatrix normal_matrix;
     Material material;

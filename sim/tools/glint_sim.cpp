@@ -1,16 +1,25 @@
 // glint-sim: the host simulator. Renders a scene with glint's fixed-point core (or the double-precision
 // reference), compares the two, and writes PNGs.
 #include <CLI/CLI.hpp>
+#include <toml++/toml.h>
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "glint_sim/render.hpp"
 #include "glint_sim/scene.hpp"
 
 namespace {
+
+const std::map<std::string, glint::sim::Shading>& shading_names();
 
 int run_render(const std::string& scene_path, const std::string& out, bool reference, bool compare_flag, const std::string& diff,
                const std::string& shading, int frame) {
@@ -19,8 +28,7 @@ int run_render(const std::string& scene_path, const std::string& out, bool refer
     RenderOptions opt;
     opt.frame = frame;
     if (!shading.empty()) {
-        static const std::map<std::string, Shading> names = {{"flat", Shading::flat}, {"gouraud", Shading::gouraud}, {"phong", Shading::phong}};
-        opt.shading = names.at(shading);  // CLI11 already checked the name
+        opt.shading = shading_names().at(shading);  // CLI11 already checked the name
     }
     // Render everything first: nothing is written unless every step succeeded.
     const bool need_ref = reference || compare_flag || !diff.empty();
@@ -34,6 +42,107 @@ int run_render(const std::string& scene_path, const std::string& out, bool refer
     }
     if (!out.empty()) write_png(out, reference ? ref : fixed);
     if (!diff.empty()) write_png(diff, heat_map(fixed, ref), true);
+    return 0;
+}
+
+const std::map<std::string, glint::sim::Shading>& shading_names() {
+    static const std::map<std::string, glint::sim::Shading> names = {
+        {"flat", glint::sim::Shading::flat}, {"gouraud", glint::sim::Shading::gouraud}, {"phong", glint::sim::Shading::phong}};
+    return names;
+}
+
+const char* shading_name(glint::sim::Shading s) {
+    return s == glint::sim::Shading::flat ? "flat" : s == glint::sim::Shading::gouraud ? "Gouraud" : "Phong";
+}
+
+// The gallery: every entry of the manifest rendered by both renderers, with a Markdown page.
+int run_gallery(const std::string& manifest_path, const std::string& out_dir) {
+    using namespace glint::sim;
+    namespace fs = std::filesystem;
+    toml::table manifest;
+    try {
+        manifest = toml::parse_file(manifest_path);
+    } catch (const toml::parse_error& e) {
+        throw SceneError(manifest_path, static_cast<int>(e.source().begin.line), "gallery", std::string(e.description()));
+    }
+    const toml::array* entries = manifest["entry"].as_array();
+    if (entries == nullptr || entries->empty()) throw SceneError(manifest_path, 0, "entry", "the gallery has no [[entry]]");
+
+    struct Item {
+        std::string title, caption, scene;
+        std::vector<std::pair<std::string, std::string>> rows;  // (mode label, Markdown row)
+    };
+    std::vector<Item> items;
+    std::vector<std::pair<std::string, Image>> files;  // written only when every entry rendered
+    for (const toml::node& n : *entries) {
+        const toml::table* e = n.as_table();
+        auto line = [&] { return static_cast<int>(n.source().begin.line); };
+        if (e == nullptr) throw SceneError(manifest_path, line(), "entry", "expected a table");
+        for (auto&& [k, v] : *e)
+            if (k != "scene" && k != "title" && k != "caption" && k != "modes")
+                throw SceneError(manifest_path, static_cast<int>(v.source().begin.line), std::string(k.str()),
+                                 "unknown key (expected scene, title, caption, modes)");
+        Item item;
+        item.scene = e->get_as<std::string>("scene") ? e->get_as<std::string>("scene")->get() : "";
+        item.title = e->get_as<std::string>("title") ? e->get_as<std::string>("title")->get() : item.scene;
+        item.caption = e->get_as<std::string>("caption") ? e->get_as<std::string>("caption")->get() : "";
+        if (item.scene.empty()) throw SceneError(manifest_path, line(), "scene", "required key missing");
+        const std::string scene_path = (fs::path(manifest_path).parent_path() / item.scene).string();
+        const Scene scene = load_scene(scene_path);
+        std::vector<std::optional<Shading>> modes;
+        if (const toml::array* m = e->get_as<toml::array>("modes")) {
+            for (const toml::node& mn : *m) {
+                const auto* name = mn.as_string();
+                if (name == nullptr || shading_names().count(name->get()) == 0)
+                    throw SceneError(manifest_path, static_cast<int>(mn.source().begin.line), "modes", "expected \"flat\", \"gouraud\" or \"phong\"");
+                modes.push_back(shading_names().at(name->get()));
+            }
+        } else {
+            modes.push_back(std::nullopt);
+        }
+        const std::string stem = fs::path(item.scene).stem().string();
+        for (const auto& mode : modes) {
+            RenderOptions opt;
+            opt.shading = mode;
+            const Image fixed = render_fixed(scene, opt), ref = render_reference(scene, opt);
+            const Comparison c = compare(fixed, ref);
+            const std::string name = mode ? stem + "_" + std::string(shading_name(*mode)) : stem;
+            std::string lower = name;
+            for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+            files.push_back({lower + ".png", fixed});
+            files.push_back({lower + "_ref.png", ref});
+            files.push_back({lower + "_diff.png", heat_map(fixed, ref)});
+            std::ostringstream row, err;
+            err.setf(std::ios::fixed);
+            err.precision(2);
+            err << "max " << c.max_all() << " LSB, mean " << (c.mean_error[0] + c.mean_error[1] + c.mean_error[2]) / 3 << " LSB, PSNR ";
+            if (std::isinf(c.psnr)) err << "inf"; else err << c.psnr;
+            err << " dB, " << 100 * c.exact_share << " % exact, " << c.coverage_mismatches << " coverage mismatches";
+            const std::string label = mode ? shading_name(*mode) : "as in the scene";
+            row << "| " << label << " | ![](" << lower << ".png) | ![](" << lower << "_ref.png) | ![](" << lower << "_diff.png) | " << err.str()
+                << " |";
+            item.rows.push_back({label, row.str()});
+            std::printf("%-28s %-16s %s\n", item.scene.c_str(), label.c_str(), err.str().c_str());
+        }
+        items.push_back(std::move(item));
+    }
+
+    fs::create_directories(out_dir);
+    for (const auto& [file, image] : files) write_png((fs::path(out_dir) / file).string(), image, file.find("_diff") != std::string::npos);
+    std::ostringstream md;
+    md << "# Gallery\n\n"
+       << "Generated by `glint-sim gallery sim/scenes/gallery.toml -o docs/gallery`; do not edit. Each scene rendered by glint's\n"
+       << "fixed-point core (what the firmware draws), by the double-precision reference renderer, and the difference\n"
+       << "(white = 4 LSB or more, red = coverage differs; the background is dark blue). Errors are per channel, in\n"
+       << "8-bit LSB, over the covered pixels.\n";
+    for (const Item& it : items) {
+        md << "\n## " << it.title << "\n\n" << it.caption << " (`" << it.scene << "`)\n\n"
+           << "| shading | fixed point | reference | difference | error |\n|---|---|---|---|---|\n";
+        for (const auto& r : it.rows) md << r.second << "\n";
+    }
+    const fs::path index = fs::path(out_dir) / "README.md";
+    std::ofstream(index.string() + ".tmp") << md.str();
+    fs::rename(index.string() + ".tmp", index);
     return 0;
 }
 
@@ -55,6 +164,11 @@ int main(int argc, char** argv) {
     render->add_option("--shading", shading, "override every object's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     render->add_option("--frame", frame, "turntable frame to render")->check(CLI::Range(0, 1000000));
 
+    std::string manifest, gallery_out = "docs/gallery";
+    CLI::App* gallery = app.add_subcommand("gallery", "render every entry of a gallery manifest with both renderers, and a Markdown page");
+    gallery->add_option("manifest", manifest, "gallery manifest (TOML), e.g. sim/scenes/gallery.toml")->required();
+    gallery->add_option("-o,--output", gallery_out, "directory for the PNGs and README.md");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*render) {
@@ -64,6 +178,7 @@ int main(int argc, char** argv) {
             }
             return run_render(scene, out, reference, compare_flag, diff, shading, frame);
         }
+        if (*gallery) return run_gallery(manifest, gallery_out);
     } catch (const glint::sim::SceneError& e) {
         std::fprintf(stderr, "glint-sim: %s\n", e.what());
         return 2;

@@ -50,6 +50,7 @@ struct RenderTarget {
 // One entry per mesh vertex, supplied by the caller.
 struct VertexScratch {
     Vec3<q16_16> position;  // view space
+    Rgb<u1_15> colour;      // Gouraud with per-vertex normals: the model at the vertex, once per frame
 };
 
 namespace detail {
@@ -134,6 +135,9 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     std::uint32_t shaded = 0xFFFFFFFFu;  // the source triangle whose corners are in `corner`
     detail::Corner corner[3];
     Rgb<u1_15> flat_colour{};
+    // With one normal per vertex, Gouraud evaluates the model once per vertex (not per corner).
+    const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
+    bool vertex_done = false;
 
     for_each_screen_triangle(mesh, obj.model_view, proj, obj.cull_backfaces, target.frame.width, target.frame.height, scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
@@ -147,6 +151,14 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 centroid.y = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->y.raw} + p[1]->y.raw + p[2]->y.raw) / 3));
                 centroid.z = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->z.raw} + p[1]->z.raw + p[2]->z.raw) / 3));
                 flat_colour = illuminate(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
+            } else if (per_vertex) {
+                if (!vertex_done) {  // scratch positions are complete once the geometry stage calls back
+                    vertex_done = true;
+                    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i)
+                        scratch[i].colour = illuminate(SurfacePoint<q2_30>{scratch[i].position, apply(obj.normal_matrix, mesh.normals[i])}, eye,
+                                                       mat, lights);
+                }
+                for (std::uint32_t k = 0; k < 3; ++k) corner[k].colour = scratch[mesh.index[3 * t + k]].colour;
             } else {
                 for (std::uint32_t k = 0; k < 3; ++k) {
                     const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;

@@ -1,0 +1,7 @@
+# Host benchmarks (Google Benchmark). Not timed tests: the ctest entry only proves the benchmark runs.
+find_package(benchmark REQUIRED)
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE glint_render benchmark::benchmark)
+target_compile_definitions(bench_render PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
+glint_warnings(bench_render)
+add_test(NAME bench.render_runs COMMAND bench_render --benchmark_min_time=0.001)

@@ -1,0 +1,67 @@
+// Host benchmark of the renderer on the standard scene (sim/scenes/standard.toml): 240 x 240 RGB565 with a
+// 16-bit depth buffer, the 1984-triangle sphere turning 2 degrees per frame, buffers cleared every frame.
+// Flat, Gouraud (standard.toml) and Phong with specular n = 32 (standard_specular.toml).
+//
+//   build/default/tests/bench/bench_render [--benchmark_filter=...]
+//
+// Each iteration draws the next frame of the turntable. The scene is prepared once per frame in advance
+// (the per-frame transforms, as firmware would have them baked or computed); the timed part is exactly what
+// firmware does per frame: clear, transform, clip, rasterize, shade, store pixels.
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <vector>
+
+#include "../../sim/render/prepare.hpp"
+#include "glint/pixel_format.hpp"
+#include "glint/render.hpp"
+#include "glint_sim/scene.hpp"
+
+namespace {
+
+using namespace glint;
+
+void render_standard(benchmark::State& state, const char* file, sim::Shading shading) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
+    constexpr int frames = 180;  // one full turn
+    std::vector<sim::detail::PreparedScene> prepared;
+    for (int f = 0; f < frames; ++f) {
+        sim::RenderOptions opt;
+        opt.shading = shading;
+        opt.frame = f;
+        prepared.push_back(sim::detail::prepare(scene, opt));
+    }
+    const int w = scene.width, h = scene.height;
+    std::vector<std::uint8_t> frame(static_cast<std::size_t>(w * h * Rgb565::bytes));
+    std::vector<std::uint16_t> depth(static_cast<std::size_t>(w * h));
+    std::vector<VertexScratch> scratch(prepared[0].objects[0].positions.size());
+    int f = 0;
+    std::uint64_t pixels = 0;
+    for (auto _ : state) {
+        const sim::detail::PreparedScene& ps = prepared[static_cast<std::size_t>(f)];
+        f = (f + 1) % frames;
+        std::memset(frame.data(), 0, frame.size());
+        std::fill(depth.begin(), depth.end(), std::uint16_t{0xFFFF});
+        const sim::detail::PreparedObject& o = ps.objects[0];
+        RenderObject ro;
+        ro.mesh = o.view();
+        ro.model_view = o.model_view;
+        ro.normal_matrix = o.normal_matrix;
+        ro.material = &o.material;
+        ro.shading = o.core_shading();
+        ro.cull_backfaces = true;
+        render(ro, ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
+        benchmark::DoNotOptimize(frame.data());
+        benchmark::ClobberMemory();
+    }
+    for (std::uint16_t z : depth) pixels += z != 0xFFFF;
+    state.counters["pixels"] = static_cast<double>(pixels);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(render_standard, flat, "standard.toml", glint::sim::Shading::flat)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render_standard, gouraud, "standard.toml", glint::sim::Shading::gouraud)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render_standard, phong_specular_n32, "standard_specular.toml", glint::sim::Shading::phong)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,188 @@
+// The scanline rasterizer and the geometry stage: coverage by the top-left rule, robustness.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "glint/geometry.hpp"
+#include "glint/raster.hpp"
+#include "glint/render.hpp"
+
+using namespace glint;
+
+namespace {
+
+struct Counter {
+    int width, height;
+    std::vector<int> count;
+    Counter(int w, int h) : width(w), height(h), count(static_cast<std::size_t>(w * h), 0) {}
+    void draw(ScreenVertex a, ScreenVertex b, ScreenVertex c) {
+        const ScreenVertex v[3] = {a, b, c};
+        rasterize(v, width, height, nullptr, [&](const Fragment& f) {
+            ASSERT_GE(f.x, 0);
+            ASSERT_LT(f.x, width);
+            ASSERT_GE(f.y, 0);
+            ASSERT_LT(f.y, height);
+            ++count[static_cast<std::size_t>(f.y * width + f.x)];
+        });
+    }
+    int at(int x, int y) const { return count[static_cast<std::size_t>(y * width + x)]; }
+};
+
+ScreenVertex sv(std::int32_t x, std::int32_t y) { return {x, y, 0}; }
+
+}  // namespace
+
+// A square triangulated from a jittered grid (random diagonals, vertices at random sub-pixel positions):
+// every pixel whose centre is inside the square is drawn exactly once.
+TEST(Raster, SharedEdgesAndVerticesCoverEachPixelOnce) {
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 40; ++trial) {
+        const int n = 2 + trial % 7, size = 64;
+        Counter c(size, size);
+        // (n+1)^2 grid over [16, 16 * 60] sub-pixels with interior vertices jittered.
+        auto grid = [&](int i, int j) {
+            const int base = 16 + (i * (16 * 60 - 16)) / n, base_y = 16 + (j * (16 * 60 - 16)) / n;
+            return std::pair{base, base_y};
+        };
+        std::vector<ScreenVertex> v;
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) {
+                auto [x, y] = grid(i, j);
+                if (i > 0 && i < n) x += static_cast<int>(rng() % 40) - 20;
+                if (j > 0 && j < n) y += static_cast<int>(rng() % 40) - 20;
+                v.push_back(sv(x, y));
+            }
+        auto at = [&](int i, int j) { return v[static_cast<std::size_t>(j * (n + 1) + i)]; };
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                if (rng() % 2) {
+                    c.draw(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+                    c.draw(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+                } else {
+                    c.draw(at(i, j), at(i + 1, j), at(i, j + 1));
+                    c.draw(at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+                }
+            }
+        // Square [16, 960] sub-pixels: centres 16c + 8 with 16 <= 16c + 8 < 960 (top-left: left/top in).
+        for (int y = 0; y < size; ++y)
+            for (int x = 0; x < size; ++x) {
+                const int cx = 16 * x + 8, cy = 16 * y + 8;
+                const bool inside = cx >= 16 && cx < 960 && cy >= 16 && cy < 960;
+                ASSERT_EQ(c.at(x, y), inside ? 1 : 0) << "trial " << trial << " pixel " << x << "," << y;
+            }
+    }
+}
+
+// Many triangles meeting at one vertex (a fan), in both windings: each pixel of the polygon once.
+TEST(Raster, FanAroundOneVertexCoversEachPixelOnce) {
+    const ScreenVertex centre = sv(500, 507);
+    const ScreenVertex rim[8] = {sv(100, 100), sv(500, 60), sv(900, 100), sv(950, 500), sv(900, 900), sv(500, 950), sv(100, 900), sv(60, 500)};
+    for (bool reversed : {false, true}) {
+        Counter c(64, 64);
+        for (int i = 0; i < 8; ++i) {
+            if (reversed) c.draw(centre, rim[(i + 1) % 8], rim[i]);
+            else c.draw(centre, rim[i], rim[(i + 1) % 8]);
+        }
+        int covered = 0;
+        for (int x : c.count) {
+            ASSERT_LE(x, 1);
+            covered += x;
+        }
+        EXPECT_GT(covered, 2000);
+    }
+}
+
+// Centres exactly on edges: a pixel-aligned square split along its diagonal.
+TEST(Raster, TopLeftRuleOnExactEdges) {
+    Counter c(8, 8);
+    // Corners at pixel centres (16k + 8): edges pass through centres.
+    c.draw(sv(8, 8), sv(88, 8), sv(88, 88));
+    c.draw(sv(8, 8), sv(88, 88), sv(8, 88));
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            const bool inside = x >= 0 && x < 5 && y >= 0 && y < 5;  // left and top in, right and bottom out
+            EXPECT_EQ(c.at(x, y), inside ? 1 : 0) << x << "," << y;
+        }
+}
+
+TEST(Raster, DegenerateAndExtremeTrianglesAreSafe) {
+    Counter c(32, 32);
+    c.draw(sv(0, 0), sv(100, 100), sv(200, 200));        // zero area
+    c.draw(sv(5, 5), sv(5, 5), sv(5, 5));                 // a point
+    c.draw(sv(0, 10), sv(511, 11), sv(0, 11));            // sliver
+    c.draw(sv(100, 100), sv(101, 100), sv(100, 101));     // sub-pixel, no centre inside
+    const std::int32_t big = 100000 * 16;                 // ±10^5 pixels
+    c.draw(sv(-big, -big), sv(big, -big / 2), sv(0, big));
+    c.draw(sv(big, big), sv(-big, big), sv(big, -big));
+    for (int x : c.count) EXPECT_LE(x, 2);
+}
+
+// Through the whole geometry stage: triangles crossing the near plane, far off screen, behind the camera,
+// huge; nothing overflows and two runs give the same image.
+TEST(Raster, GeometryStageHandlesExtremeTriangles) {
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Vec3<q16_16>> pos;
+    std::vector<std::uint16_t> index;
+    auto P = [](double x, double y, double z) {
+        return Vec3<q16_16>{q16_16::from_raw(static_cast<std::int32_t>(x * 65536)), q16_16::from_raw(static_cast<std::int32_t>(y * 65536)),
+                            q16_16::from_raw(static_cast<std::int32_t>(z * 65536))};
+    };
+    for (int i = 0; i < 3000; ++i) {
+        const double scale = (i % 3 == 0) ? 30000 : (i % 3 == 1 ? 5 : 0.001);
+        for (int k = 0; k < 3; ++k) {
+            pos.push_back(P(u(rng) * scale, u(rng) * scale, -std::abs(u(rng)) * scale * 1.5 + (i % 5 == 0 ? 2 : 0)));
+            index.push_back(static_cast<std::uint16_t>(pos.size() - 1));
+        }
+        if (pos.size() > 60000) break;
+    }
+    Projection proj;
+    proj.sx = proj.sy = q16_16::one();
+    proj.near = q16_16::from_raw(1 << 12);
+    proj.far = q16_16::from_raw(30000 << 16);
+    Affine identity;
+    for (int k = 0; k < 3; ++k) identity.m[k][k] = q16_16::one();
+    MeshView mesh{pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), static_cast<std::uint16_t>(index.size() / 3), nullptr, nullptr};
+    auto run = [&] {
+        std::vector<int> image(64 * 48, 0);
+        std::vector<std::uint16_t> depth(64 * 48, 0xFFFF);
+        std::vector<VertexScratch> scratch(pos.size());
+        for_each_screen_triangle(mesh, identity, proj, false, 64, 48, scratch.data(),
+                                 [&](std::uint32_t t, const Vec3<q2_30>&, const ClipVertex* const (&)[3], const ScreenVertex (&s)[3]) {
+            for (const ScreenVertex& v : s) {
+                EXPECT_LT(std::abs(v.x), 1 << 20);
+                EXPECT_LT(std::abs(v.y), 1 << 20);
+            }
+            rasterize(s, 64, 48, depth.data(), [&](const Fragment& f) { image[static_cast<std::size_t>(f.y * 64 + f.x)] = static_cast<int>(t) + 1; });
+        });
+        return image;
+    };
+    const auto a = run(), b = run();
+    EXPECT_EQ(a, b);
+    int drawn = 0;
+    for (int x : a) drawn += x != 0;
+    EXPECT_GT(drawn, 100);
+}
+
+// Orthographic projection and perspective depth: near maps to 0, far to 0xFFFF, monotone in between.
+TEST(Raster, DepthIsMonotoneInViewDepth) {
+    for (bool persp : {true, false}) {
+        Projection p;
+        p.perspective = persp;
+        p.near = q16_16::from_raw(1 << 14);
+        p.far = q16_16::from_raw(50 << 16);
+        auto depth_at = [&](double d) {
+            const ClipVertex c = to_clip(p, Vec3<q16_16>{{}, {}, q16_16::from_raw(-static_cast<std::int32_t>(d * 65536))}, 0);
+            return int{to_screen(p, c, 100, 100).z};
+        };
+        int last = -1;
+        for (double d = 0.25; d <= 50; d *= 1.05) {
+            EXPECT_GE(depth_at(d), last);
+            last = depth_at(d);
+        }
+        EXPECT_EQ(depth_at(0.25), 0);
+        EXPECT_EQ(depth_at(50), 0xFFFF);
+    }
+}
