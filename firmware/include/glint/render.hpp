@@ -72,14 +72,26 @@ constexpr T blend_fixed(const q2_30 (&w)[3], T a, T b, T c) {
     return T::from_raw(saturate<typename T::rep>(blend(w, a.raw, b.raw, c.raw)));
 }
 
-constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
+constexpr Rgb<u1_15> blend_colour(const q2_30 (&w)[3], const Corner (&c)[3]) {
+    Rgb<u1_15> r;
+    for (std::size_t k = 0; k < 3; ++k) r[k] = blend_fixed(w, c[0].colour[k], c[1].colour[k], c[2].colour[k]);
+    return r;
+}
+
+// Normal and position only (what Phong shading interpolates).
+constexpr Corner blend_geometry(const q2_30 (&w)[3], const Corner (&c)[3]) {
     Corner r;
-    for (std::size_t k = 0; k < 3; ++k) r.colour[k] = blend_fixed(w, c[0].colour[k], c[1].colour[k], c[2].colour[k]);
     r.normal = {blend_fixed(w, c[0].normal.x, c[1].normal.x, c[2].normal.x), blend_fixed(w, c[0].normal.y, c[1].normal.y, c[2].normal.y),
                 blend_fixed(w, c[0].normal.z, c[1].normal.z, c[2].normal.z)};
     r.position = {blend_fixed(w, c[0].position.x, c[1].position.x, c[2].position.x),
                   blend_fixed(w, c[0].position.y, c[1].position.y, c[2].position.y),
                   blend_fixed(w, c[0].position.z, c[1].position.z, c[2].position.z)};
+    return r;
+}
+
+constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
+    Corner r = blend_geometry(w, c);
+    r.colour = blend_colour(w, c);
     return r;
 }
 
@@ -183,9 +195,12 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             if (obj.shading != Shading::flat) {
                 q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
                 if (correct) correct_perspective(l, inv_w);
-                const detail::Corner here = detail::blend_corner(l, c);
-                colour = obj.shading == Shading::gouraud ? here.colour
-                                                         : illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                if (obj.shading == Shading::gouraud) {
+                    colour = detail::blend_colour(l, c);
+                } else {
+                    const detail::Corner here = detail::blend_geometry(l, c);
+                    colour = illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                }
             }
             Format::store(target.frame.at(fr.x, fr.y), colour);
         });
