@@ -149,7 +149,7 @@ TEST(Raster, GeometryStageHandlesExtremeTriangles) {
         std::vector<int> image(64 * 48, 0);
         std::vector<std::uint16_t> depth(64 * 48, 0xFFFF);
         std::vector<VertexScratch> scratch(pos.size());
-        for_each_screen_triangle(mesh, identity, proj, false, 64, 48, scratch.data(),
+        for_each_screen_triangle(mesh, identity, proj, false, true, 64, 48, scratch.data(),
                                  [&](std::uint32_t t, const Vec3<q2_30>&, const ClipVertex* const (&)[3], const ScreenVertex (&s)[3]) {
             for (const ScreenVertex& v : s) {
                 EXPECT_LT(std::abs(v.x), 1 << 20);

@@ -139,7 +139,7 @@ Image render_reference(const Scene& scene, const RenderOptions& options) {
         std::uint32_t shaded = 0xFFFFFFFFu;
         Corner corner[3];
         Real3 flat{};
-        for_each_screen_triangle(o.view(), o.model_view, ps.projection, desc.cull_backfaces, w, h, scratch.data(),
+        for_each_screen_triangle(o.view(), o.model_view, ps.projection, desc.cull_backfaces, false, w, h, scratch.data(),
                                  [&](std::uint32_t t, const Vec3<q2_30>&, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
             if (t != shaded) {
                 shaded = t;

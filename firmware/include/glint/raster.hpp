@@ -11,16 +11,18 @@
 //   - The triangle is walked top to bottom; on each scanline the span between the two active edges is walked
 //     left to right. Each edge's crossing with the scanline is ceil(((x_top - 8)·dy + (y - y_top)·dx) / 16dy),
 //     exact in 64-bit integers.
-//   - Interpolation is linear in screen space, as in the lecture: the barycentric numerators n1, n2 (twice the
-//     areas of the sub-triangles, exact integers) are stepped along the scanline, and the weights
-//     λ1 = n1/A, λ2 = n2/A (A = twice the triangle's area) are formed in q2_30 with one reciprocal per
-//     triangle. Any attribute is then a0 + λ1·(a1 - a0) + λ2·(a2 - a0): the value the lecture's
-//     edge-then-span interpolation gives, without its accumulated rounding.
+//   - Interpolation is linear in screen space, as in the lecture: along each edge to the span's first pixel,
+//     then along the scanline. The barycentric numerators n1, n2 (twice the areas of the sub-triangles, exact
+//     integers) are stepped along the scanline and the weights λ1 = n1/A, λ2 = n2/A (A = twice the
+//     triangle's area) formed in q2_30 with one reciprocal per triangle; an attribute is
+//     a0 + λ1·(a1 - a0) + λ2·(a2 - a0). Depth and small attributes (colours) are stepped instead: the exact
+//     value at each span's first pixel, then one 32-bit addition per pixel.
 //   - Depth: 16-bit, z = 0 at the near plane, 0xFFFF at the far plane; a pixel is drawn when its z is strictly
 //     less than the stored one. A null depth buffer disables the test.
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "glint/detail/integer.hpp"
@@ -34,12 +36,16 @@ struct ScreenVertex {
 };
 
 // What the rasterizer hands the shading stage for each pixel that passes the depth test.
-struct Fragment {
+template <int Stepped = 0>
+struct BasicFragment {
     int x, y;                    // pixel
-    q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2)
+    q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2); only
+                                 // when the weights were asked for
     std::int64_t n1, n2, area;   // the exact numerators and denominator: l = n / area
     std::uint16_t z;
+    std::int32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, in their own raw units
 };
+using Fragment = BasicFragment<0>;
 
 namespace detail {
 
@@ -53,12 +59,23 @@ constexpr std::int64_t edge_column(const ScreenVertex& top, const ScreenVertex& 
     return ceil_div((std::int64_t{top.x} - 8) * dy + (y - top.y) * dx, 16 * dy);
 }
 
+// Stepped attributes carry 14 fraction bits below their raw unit, in 32 bits: values up to 2^16 raw units
+// (depth, u1_15 colours). Each span starts from the exact value; the per-pixel step is rounded once per
+// triangle, so across a span of w pixels the drift stays below w · 2^-15 raw units.
+inline constexpr int step_bits = 14;
+
 }  // namespace detail
 
 // Walks the pixels of triangle v[0..2] inside [0, width) x [0, height), in either winding. For each pixel
-// whose depth passes, calls shade(const Fragment&) and stores the depth. Degenerate triangles draw nothing.
-template <typename Shade>
-constexpr void rasterize(const ScreenVertex (&v)[3], int width, int height, std::uint16_t* depth, Shade&& shade) {
+// whose depth passes, calls shade(const BasicFragment<Stepped>&) and stores the depth. Degenerate triangles
+// draw nothing.
+//   Stepped: how many extra attributes to interpolate incrementally (values[k][0..2] at the vertices, each
+//            within 0 .. 2^16): the lecture's method, a start value per span and one addition per pixel.
+//   Weights: whether each fragment needs l1, l2 (two 64-bit products per pixel); the exact numerators are
+//            always there.
+template <int Stepped, bool Weights, typename Shade>
+constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], int width, int height,
+                         std::uint16_t* depth, Shade&& shade) {
     std::int64_t area = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) -
                         (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
     if (area == 0) return;
@@ -87,6 +104,20 @@ constexpr void rasterize(const ScreenVertex (&v)[3], int width, int height, std:
 
     const std::int64_t dx20 = std::int64_t{v[2].x} - v[0].x, dy20 = std::int64_t{v[2].y} - v[0].y;
     const std::int64_t dx10 = std::int64_t{v[1].x} - v[0].x, dy10 = std::int64_t{v[1].y} - v[0].y;
+    const std::int64_t step1 = sign * 16 * dy20, step2 = -sign * 16 * dy10;  // numerators per pixel
+
+    // Depth and the stepped attributes: value at vertex 0, the differences, the per-pixel step.
+    constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
+    std::int32_t base[N], d1[N], d2[N], step[N];
+    for (std::size_t k = 0; k < N; ++k) {
+        const std::int32_t a0 = k == 0 ? v[0].z : values[k - 1][0];
+        d1[k] = (k == 0 ? v[1].z : values[k - 1][1]) - a0;
+        d2[k] = (k == 0 ? v[2].z : values[k - 1][2]) - a0;
+        base[k] = a0;
+        const std::int64_t num = (std::int64_t{d1[k]} * step1 + std::int64_t{d2[k]} * step2) * (std::int64_t{1} << detail::step_bits);
+        step[k] = static_cast<std::int32_t>(num >= 0 ? (num + area / 2) / area : -((-num + area / 2) / area));
+    }
+
     for (; row < row_end; ++row) {
         const std::int64_t yc = 16 * row + 8;
         const std::int64_t c_long = detail::edge_column(top, bot, yc);
@@ -100,20 +131,44 @@ constexpr void rasterize(const ScreenVertex (&v)[3], int width, int height, std:
         const std::int64_t px = 16 * c0 + 8 - v[0].x, py = yc - v[0].y;
         std::int64_t n1 = sign * (px * dy20 - dx20 * py);
         std::int64_t n2 = sign * (dx10 * py - px * dy10);
-        const std::int64_t step1 = sign * 16 * dy20, step2 = -sign * 16 * dy10;
+        // Exact start values of the stepped attributes, from the weights at the span's first pixel.
+        std::int32_t acc[N];
+        {
+            const std::int64_t l1 = weight(n1).raw, l2 = weight(n2).raw;
+            for (std::size_t k = 0; k < N; ++k)
+                acc[k] = (base[k] << detail::step_bits) +
+                         static_cast<std::int32_t>(detail::round_shift(d1[k] * l1 + d2[k] * l2, 30 - detail::step_bits));
+        }
         std::uint16_t* zrow = depth != nullptr ? depth + row * width : nullptr;
+        BasicFragment<Stepped> f{};
+        f.y = static_cast<int>(row);
+        f.area = area;
         for (std::int64_t c = c0; c < c1; ++c, n1 += step1, n2 += step2) {
-            const q2_30 l1 = weight(n1), l2 = weight(n2);
-            const std::int64_t z = std::int64_t{v[0].z} + detail::round_shift(std::int64_t{l1.raw} * (std::int64_t{v[1].z} - v[0].z) +
-                                                                        std::int64_t{l2.raw} * (std::int64_t{v[2].z} - v[0].z), 30);
-            const auto z16 = static_cast<std::uint16_t>(z < 0 ? 0 : (z > 0xFFFF ? 0xFFFF : z));
-            if (zrow != nullptr) {
-                if (z16 >= zrow[c]) continue;
-                zrow[c] = z16;
+            const std::int32_t zr = (acc[0] + (1 << (detail::step_bits - 1))) >> detail::step_bits;
+            const auto z16 = static_cast<std::uint16_t>(zr < 0 ? 0 : (zr > 0xFFFF ? 0xFFFF : zr));
+            const bool visible = zrow == nullptr || z16 < zrow[c];
+            if (visible) {
+                if (zrow != nullptr) zrow[c] = z16;
+                f.x = static_cast<int>(c);
+                f.z = z16;
+                f.n1 = n1;
+                f.n2 = n2;
+                if constexpr (Weights) {
+                    f.l1 = weight(n1);
+                    f.l2 = weight(n2);
+                }
+                for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = (acc[k] + (1 << (detail::step_bits - 1))) >> detail::step_bits;
+                shade(static_cast<const BasicFragment<Stepped>&>(f));
             }
-            shade(Fragment{static_cast<int>(c), static_cast<int>(row), l1, l2, n1, n2, area, z16});
+            for (std::size_t k = 0; k < N; ++k) acc[k] += step[k];
         }
     }
+}
+
+// The plain form: depth only, with the weights for every fragment.
+template <typename Shade>
+constexpr void rasterize(const ScreenVertex (&v)[3], int width, int height, std::uint16_t* depth, Shade&& shade) {
+    rasterize<0, true>(v, nullptr, width, height, depth, static_cast<Shade&&>(shade));
 }
 
 }  // namespace glint

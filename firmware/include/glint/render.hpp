@@ -47,9 +47,12 @@ struct RenderTarget {
     std::uint16_t* depth = nullptr;  // width x height, cleared to 0xFFFF by the caller; null: no depth test
 };
 
-// One entry per mesh vertex, supplied by the caller.
+// One entry per mesh vertex, supplied by the caller (about 40 bytes).
 struct VertexScratch {
     Vec3<q16_16> position;  // view space
+    ScreenVertex screen;    // snapped, when `inside`
+    std::int64_t w = 0;     // clip-space w
+    bool inside = false;    // within the view volume: a triangle of three such vertices needs no clipping
     Rgb<u1_15> colour;      // Gouraud with per-vertex normals: the model at the vertex, once per frame
 };
 
@@ -100,23 +103,49 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 // The geometry stage for one mesh: transforms every vertex into view space (scratch), culls back faces,
 // clips to the view volume and snaps to the screen. For each resulting screen triangle calls
 // fn(source_triangle, face_normal, clip, screen), where clip[k] carries vertex k's weights of the source
-// triangle's corners and its w. A triangle cut by clipping yields several screen triangles, one after the
+// triangle's corners and its w, and face_normal is the unit normal of the triangle's plane (zero unless
+// need_face_normal). A triangle cut by clipping yields several screen triangles, one after the
 // other. The reference renderer walks the same triangles, so both cover the same pixels.
 template <typename Fn>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
-                                        int width, int height, VertexScratch* scratch, Fn&& fn) {
-    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i) scratch[i].position = apply(model_view, mesh.positions[i]);
+                                        bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn) {
+    // Per vertex: view space, and for vertices inside the view volume their screen position, once.
+    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i) {
+        VertexScratch& s = scratch[i];
+        s.position = apply(model_view, mesh.positions[i]);
+        const ClipVertex c = to_clip(proj, s.position, 0);
+        s.w = c.w;
+        s.inside = true;
+        for (int k = 0; k < 6 && s.inside; ++k) s.inside = detail::plane_distance(c, k, proj.near.raw, proj.far.raw) >= 0;
+        if (s.inside) s.screen = to_screen(proj, c, width, height);
+    }
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
-        const Vec3<q16_16>& p0 = scratch[mesh.index[3 * t]].position;
-        const Vec3<q16_16>& p1 = scratch[mesh.index[3 * t + 1]].position;
-        const Vec3<q16_16>& p2 = scratch[mesh.index[3 * t + 2]].position;
-        const Vec3<q2_30> face = detail::face_normal(p0, p1, p2);
-        if (is_zero(face)) continue;
+        const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
+        const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
+        const detail::TriangleCross cross = detail::triangle_cross(p0, p1, p2);
+        if (cross.x == 0 && cross.y == 0 && cross.z == 0) continue;  // degenerate
         if (cull_backfaces) {
-            const std::int64_t facing = proj.perspective ? (std::int64_t{face.x.raw} * p0.x.raw + std::int64_t{face.y.raw} * p0.y.raw +
-                                                            std::int64_t{face.z.raw} * p0.z.raw)
-                                                         : -std::int64_t{face.z.raw};
+            // Only the sign matters: the cross product brought below 2^30, then its dot with P0 (perspective)
+            // or its z (orthographic).
+            std::uint64_t m = detail::magnitude(cross.x);
+            m = detail::magnitude(cross.y) > m ? detail::magnitude(cross.y) : m;
+            m = detail::magnitude(cross.z) > m ? detail::magnitude(cross.z) : m;
+            const int sh = detail::bit_length(m) > 30 ? detail::bit_length(m) - 30 : 0;
+            const std::int64_t cx = cross.x >> sh, cy = cross.y >> sh, cz = cross.z >> sh;
+            const std::int64_t facing = proj.perspective ? cx * (p0.x.raw >> 2) + cy * (p0.y.raw >> 2) + cz * (p0.z.raw >> 2) : -cz;
             if (facing >= 0) continue;
+        }
+        const Vec3<q2_30> face = need_face_normal ? detail::normalize_raw<q2_30, std::int64_t>(cross.x, cross.y, cross.z, 0).direction : Vec3<q2_30>{};
+        if (v[0]->inside && v[1]->inside && v[2]->inside) {  // the common case: no clipping
+            ClipVertex cv[3];
+            const ClipVertex* clip[3] = {&cv[0], &cv[1], &cv[2]};
+            const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
+            for (int k = 0; k < 3; ++k) {
+                cv[k].w = v[k]->w;
+                cv[k].b[k] = q2_30::one();
+            }
+            fn(t, face, clip, sv);
+            continue;
         }
         const ClipVertex cv[3] = {to_clip(proj, p0, 0), to_clip(proj, p1, 1), to_clip(proj, p2, 2)};
         ClipVertex poly[9];
@@ -151,7 +180,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
     bool vertex_done = false;
 
-    for_each_screen_triangle(mesh, obj.model_view, proj, obj.cull_backfaces, target.frame.width, target.frame.height, scratch,
+    const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
+    for_each_screen_triangle(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.frame.height, scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
         if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
             shaded = t;
@@ -190,20 +220,33 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
             for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
         }
-        rasterize(sv, target.frame.width, target.frame.height, target.depth, [&](const Fragment& fr) {
-            Rgb<u1_15> colour = flat_colour;
-            if (obj.shading != Shading::flat) {
+        const int W = target.frame.width, H = target.frame.height;
+        if (obj.shading == Shading::flat) {
+            rasterize<0, false>(sv, nullptr, W, H, target.depth,
+                                [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y), flat_colour); });
+        } else if (obj.shading == Shading::gouraud && !correct) {
+            // The lecture's Gouraud: colours stepped along the edges and the scanline.
+            const std::int32_t colours[3][3] = {{c[0].colour.r.raw, c[1].colour.r.raw, c[2].colour.r.raw},
+                                                {c[0].colour.g.raw, c[1].colour.g.raw, c[2].colour.g.raw},
+                                                {c[0].colour.b.raw, c[1].colour.b.raw, c[2].colour.b.raw}};
+            rasterize<3, false>(sv, colours, W, H, target.depth, [&](const BasicFragment<3>& fr) {
+                auto channel = [](std::int32_t x) { return u1_15::from_raw(static_cast<std::uint16_t>(x < 0 ? 0 : (x > 32768 ? 32768 : x))); };
+                Format::store(target.frame.at(fr.x, fr.y), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
+            });
+        } else {
+            rasterize<0, true>(sv, nullptr, W, H, target.depth, [&](const Fragment& fr) {
                 q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
                 if (correct) correct_perspective(l, inv_w);
+                Rgb<u1_15> colour;
                 if (obj.shading == Shading::gouraud) {
                     colour = detail::blend_colour(l, c);
                 } else {
                     const detail::Corner here = detail::blend_geometry(l, c);
                     colour = illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
                 }
-            }
-            Format::store(target.frame.at(fr.x, fr.y), colour);
-        });
+                Format::store(target.frame.at(fr.x, fr.y), colour);
+            });
+        }
     });
 }
 
