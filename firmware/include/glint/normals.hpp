@@ -2,8 +2,9 @@
 //
 // Conventions
 //   - Output is one normal per corner (3 per triangle, in triangle order), so that a crease can give the
-//     corners of one position different normals; use it as MeshView::normals with normal_index = nullptr
-//     replaced by the identity (corner_index()), or let the baker fold equal corners together.
+//     corners of one position different normals: use it as MeshView::normals with normal_index[c] = c, or
+//     fold corners that agree into per-vertex normals (the host's prepare step does). Corners are indexed in
+//     16 bits, so a mesh estimated here has at most 21845 triangles.
 //   - Weighting: angle (default) — each adjacent face's unit normal weighted by its corner angle at the
 //     vertex (Thürmer and Wüthrich), which does not depend on how a surface is split into triangles; area —
 //     weighted by the face's area (the unnormalised cross product); face — the face's own normal only (the
