@@ -166,6 +166,26 @@ TEST(Raster, GeometryStageHandlesExtremeTriangles) {
     EXPECT_GT(drawn, 100);
 }
 
+// The edge walk gives exactly ceil(((x_top - 8)·dy + (y - y_top)·dx) / 16dy) on every row.
+TEST(Raster, EdgeWalkIsExact) {
+    std::mt19937 rng(13);
+    auto ceil_div = [](std::int64_t n, std::int64_t d) { return n >= 0 ? (n + d - 1) / d : -((-n) / d); };
+    for (int i = 0; i < 20000; ++i) {
+        const std::uint32_t span = i % 2 ? 200u : 300000u;
+        const ScreenVertex top = sv(static_cast<std::int32_t>(rng() % (2u * span)) - static_cast<std::int32_t>(span), static_cast<std::int32_t>(rng() % 4000u) - 2000);
+        const ScreenVertex bot = sv(static_cast<std::int32_t>(rng() % (2u * span)) - static_cast<std::int32_t>(span), top.y + 1 + static_cast<std::int32_t>(rng() % 3000u));
+        detail::EdgeWalker e;
+        std::int64_t y = 16 * detail::ceil_div(top.y - 8, 16) + 8;
+        e.start(top, bot, y);
+        for (; y < bot.y; y += 16, e.next()) {
+            const std::int64_t dx = bot.x - top.x, dy = bot.y - top.y;
+            ASSERT_EQ(e.q, ceil_div((std::int64_t{top.x} - 8) * dy + (y - top.y) * dx, 16 * dy)) << i;
+            ASSERT_GE(e.r, 0);
+            ASSERT_LT(e.r, e.d);
+        }
+    }
+}
+
 // Orthographic projection and perspective depth: near maps to 0, far to 0xFFFF, monotone in between.
 TEST(Raster, DepthIsMonotoneInViewDepth) {
     for (bool persp : {true, false}) {

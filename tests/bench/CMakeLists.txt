@@ -5,3 +5,8 @@ target_link_libraries(bench_render PRIVATE glint_render benchmark::benchmark)
 target_compile_definitions(bench_render PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
 glint_warnings(bench_render)
 add_test(NAME bench.render_runs COMMAND bench_render --benchmark_min_time=0.001)
+
+add_executable(count_render count_render.cpp)
+target_link_libraries(count_render PRIVATE glint_render)
+glint_warnings(count_render)
+add_test(NAME bench.count_render_runs COMMAND count_render ${PROJECT_SOURCE_DIR}/sim/scenes/standard.toml gouraud 2)

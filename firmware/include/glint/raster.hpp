@@ -10,7 +10,8 @@
 //     no pixel drawn twice.
 //   - The triangle is walked top to bottom; on each scanline the span between the two active edges is walked
 //     left to right. Each edge's crossing with the scanline is ceil(((x_top - 8)·dy + (y - y_top)·dx) / 16dy),
-//     exact in 64-bit integers.
+//     exact, stepped from row to row by a quotient-and-remainder walk (one division per edge, not per row:
+//     on Cortex-M0 a 64-bit division costs hundreds of instructions).
 //   - Interpolation is linear in screen space, as in the lecture: along each edge to the span's first pixel,
 //     then along the scanline. The barycentric numerators n1, n2 (twice the areas of the sub-triangles, exact
 //     integers) are stepped along the scanline and the weights λ1 = n1/A, λ2 = n2/A (A = twice the
@@ -41,7 +42,7 @@ struct BasicFragment {
     int x, y;                    // pixel
     q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2); only
                                  // when the weights were asked for
-    std::int64_t n1, n2, area;   // the exact numerators and denominator: l = n / area
+    std::int64_t n1, n2, area;   // the exact numerators and denominator, l = n / area (n1, n2 with the weights)
     std::uint16_t z;
     std::int32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, in their own raw units
 };
@@ -53,11 +54,32 @@ constexpr std::int64_t ceil_div(std::int64_t n, std::int64_t d) {  // d > 0
     return n >= 0 ? (n + d - 1) / d : -((-n) / d);
 }
 
-// First pixel column whose centre is at or right of the edge on the scanline through y (sub-pixel units).
-constexpr std::int64_t edge_column(const ScreenVertex& top, const ScreenVertex& bottom, std::int64_t y) {
-    const std::int64_t dx = std::int64_t{bottom.x} - top.x, dy = std::int64_t{bottom.y} - top.y;
-    return ceil_div((std::int64_t{top.x} - 8) * dy + (y - top.y) * dx, 16 * dy);
-}
+// The first pixel column whose centre is at or right of an edge, ceil(N(y) / D), on successive scanlines, exact, without a division per row:
+// N(y) = (x_top - 8)·dy + (y - y_top)·dx and D = 16·dy grow by 16·dx = qs·D + rs per row, so the quotient
+// steps by qs or qs + 1 and the remainder r = q·D - N stays in [0, D).
+struct EdgeWalker {
+    std::int64_t q = 0, r = 0, d = 1, qs = 0, rs = 0;
+    constexpr void start(const ScreenVertex& top, const ScreenVertex& bottom, std::int64_t y) {
+        const std::int64_t dx = std::int64_t{bottom.x} - top.x, dy = std::int64_t{bottom.y} - top.y;
+        d = 16 * dy;
+        const std::int64_t n = (std::int64_t{top.x} - 8) * dy + (y - top.y) * dx;
+        q = ceil_div(n, d);
+        r = q * d - n;
+        const std::int64_t inc = 16 * dx;
+        qs = inc >= 0 ? inc / d : -ceil_div(-inc, d);  // floor
+        rs = inc - qs * d;
+    }
+    constexpr void next() {
+        const std::int64_t t = rs - r;
+        if (t > 0) {
+            q += qs + 1;
+            r = d - t;
+        } else {
+            q += qs;
+            r = -t;
+        }
+    }
+};
 
 // Stepped attributes carry 14 fraction bits below their raw unit, in 32 bits: values up to 2^16 raw units
 // (depth, u1_15 colours). Each span starts from the exact value; the per-pixel step is rounded once per
@@ -71,8 +93,8 @@ inline constexpr int step_bits = 14;
 // draw nothing.
 //   Stepped: how many extra attributes to interpolate incrementally (values[k][0..2] at the vertices, each
 //            within 0 .. 2^16): the lecture's method, a start value per span and one addition per pixel.
-//   Weights: whether each fragment needs l1, l2 (two 64-bit products per pixel); the exact numerators are
-//            always there.
+//   Weights: whether each fragment needs l1, l2 and the exact numerators n1, n2 (two 64-bit products per
+//            pixel); without them a pixel costs a few 32-bit additions and the depth test.
 template <int Stepped, bool Weights, typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], int width, int height,
                          std::uint16_t* depth, Shade&& shade) {
@@ -118,10 +140,19 @@ constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values
         step[k] = static_cast<std::int32_t>(num >= 0 ? (num + area / 2) / area : -((-num + area / 2) / area));
     }
 
-    for (; row < row_end; ++row) {
+    if (row >= row_end) return;
+    detail::EdgeWalker long_edge, short_edge;
+    long_edge.start(top, bot, 16 * row + 8);
+    bool upper = 16 * row + 8 < mid.y;  // the short edge in use: top -> mid, then mid -> bottom
+    if (upper) short_edge.start(top, mid, 16 * row + 8);
+    else short_edge.start(mid, bot, 16 * row + 8);
+    for (; row < row_end; ++row, long_edge.next(), short_edge.next()) {
         const std::int64_t yc = 16 * row + 8;
-        const std::int64_t c_long = detail::edge_column(top, bot, yc);
-        const std::int64_t c_short = yc < mid.y ? detail::edge_column(top, mid, yc) : detail::edge_column(mid, bot, yc);
+        if (upper && yc >= mid.y) {
+            upper = false;
+            short_edge.start(mid, bot, yc);
+        }
+        const std::int64_t c_long = long_edge.q, c_short = short_edge.q;
         std::int64_t c0 = c_long < c_short ? c_long : c_short;
         std::int64_t c1 = c_long < c_short ? c_short : c_long;
         if (c0 < 0) c0 = 0;
@@ -143,7 +174,7 @@ constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values
         BasicFragment<Stepped> f{};
         f.y = static_cast<int>(row);
         f.area = area;
-        for (std::int64_t c = c0; c < c1; ++c, n1 += step1, n2 += step2) {
+        for (std::int64_t c = c0; c < c1; ++c) {
             const std::int32_t zr = (acc[0] + (1 << (detail::step_bits - 1))) >> detail::step_bits;
             const auto z16 = static_cast<std::uint16_t>(zr < 0 ? 0 : (zr > 0xFFFF ? 0xFFFF : zr));
             const bool visible = zrow == nullptr || z16 < zrow[c];
@@ -151,9 +182,9 @@ constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values
                 if (zrow != nullptr) zrow[c] = z16;
                 f.x = static_cast<int>(c);
                 f.z = z16;
-                f.n1 = n1;
-                f.n2 = n2;
                 if constexpr (Weights) {
+                    f.n1 = n1;
+                    f.n2 = n2;
                     f.l1 = weight(n1);
                     f.l2 = weight(n2);
                 }
@@ -161,6 +192,10 @@ constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values
                 shade(static_cast<const BasicFragment<Stepped>&>(f));
             }
             for (std::size_t k = 0; k < N; ++k) acc[k] += step[k];
+            if constexpr (Weights) {
+                n1 += step1;
+                n2 += step2;
+            }
         }
     }
 }
