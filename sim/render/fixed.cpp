@@ -52,16 +52,8 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
     std::vector<std::uint16_t> depth(n, 0xFFFF);
     RenderTarget<detail::Capture> target{{capture.data(), w, h, w * 6}, depth.data()};
     for (const detail::PreparedObject& o : ps.objects) {
-        RenderObject ro;
-        ro.mesh = o.view();
-        ro.model_view = o.model_view;
-        ro.normal_matrix = o.normal_matrix;
-        ro.material = &o.material;
-        ro.shading = o.core_shading();
-        ro.cull_backfaces = o.desc->cull_backfaces;
-        ro.perspective_correct = o.desc->perspective_correct;
         std::vector<VertexScratch> scratch(o.positions.size());
-        render(ro, ps.projection, ps.lights, target, scratch.data());
+        render(o.render_object(), ps.projection, ps.lights, target, scratch.data());
     }
 
     Image img;

@@ -97,6 +97,18 @@ glint::Shading PreparedObject::core_shading() const {
     }
 }
 
+RenderObject PreparedObject::render_object() const {
+    RenderObject ro;
+    ro.mesh = view();
+    ro.model_view = model_view;
+    ro.normal_matrix = normal_matrix;
+    ro.material = &material;
+    ro.shading = core_shading();
+    ro.cull_backfaces = desc->cull_backfaces;
+    ro.perspective_correct = desc->perspective_correct;
+    return ro;
+}
+
 PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
     PreparedScene out;
     out.width = scene.width;

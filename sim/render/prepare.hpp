@@ -32,6 +32,7 @@ struct PreparedObject {
     Real3 mv_translate{};
     MeshView view() const;
     glint::Shading core_shading() const;
+    RenderObject render_object() const;  // what glint::render draws
 };
 
 struct PreparedScene {

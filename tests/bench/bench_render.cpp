@@ -42,15 +42,7 @@ void render_standard(benchmark::State& state, const char* file, sim::Shading sha
         f = (f + 1) % frames;
         std::memset(frame.data(), 0, frame.size());
         std::fill(depth.begin(), depth.end(), std::uint16_t{0xFFFF});
-        const sim::detail::PreparedObject& o = ps.objects[0];
-        RenderObject ro;
-        ro.mesh = o.view();
-        ro.model_view = o.model_view;
-        ro.normal_matrix = o.normal_matrix;
-        ro.material = &o.material;
-        ro.shading = o.core_shading();
-        ro.cull_backfaces = true;
-        render(ro, ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
+        render(ps.objects[0].render_object(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
         benchmark::DoNotOptimize(frame.data());
         benchmark::ClobberMemory();
     }

@@ -19,15 +19,7 @@ __attribute__((noinline)) void draw_frame(const sim::detail::PreparedScene& ps, 
                                           std::vector<std::uint16_t>& depth, std::vector<VertexScratch>& scratch) {
     for (std::uint16_t& z : depth) z = 0xFFFF;
     for (const sim::detail::PreparedObject& o : ps.objects) {
-        RenderObject ro;
-        ro.mesh = o.view();
-        ro.model_view = o.model_view;
-        ro.normal_matrix = o.normal_matrix;
-        ro.material = &o.material;
-        ro.shading = o.core_shading();
-        ro.cull_backfaces = o.desc->cull_backfaces;
-        ro.perspective_correct = o.desc->perspective_correct;
-        render(ro, ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},
+        render(o.render_object(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},
                scratch.data());
     }
 }
