@@ -45,12 +45,12 @@ extern "C" {
 
 void glint_cross_illuminate_q2_30(const glint::SurfacePoint<glint::q2_30>* s, const glint::Vec3<glint::q16_16>* eye,
                                   unsigned which, glint::Rgb<glint::u1_15>* out) {
-    *out = glint::illuminate<glint::q2_30>(*s, *eye, pick(which), lights);
+    *out = glint::illuminate(*s, *eye, pick(which), lights);
 }
 
 void glint_cross_illuminate_q2_14(const glint::SurfacePoint<glint::q2_14>* s, const glint::Vec3<glint::q16_16>* eye,
                                   unsigned which, glint::Rgb<glint::u1_15>* out) {
-    *out = glint::illuminate<glint::q2_14>(*s, *eye, pick(which), lights);
+    *out = glint::illuminate(*s, *eye, pick(which), lights);
 }
 
 void glint_cross_attenuation(const glint::Attenuation* k, const glint::Length* d, glint::u1_15* out) {

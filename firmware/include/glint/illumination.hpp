@@ -24,6 +24,7 @@
 #include <cstdint>
 
 #include "glint/color.hpp"
+#include "glint/features.hpp"
 #include "glint/fixed.hpp"
 #include "glint/light.hpp"
 #include "glint/material.hpp"
@@ -62,23 +63,29 @@ struct LightTerms {
     bool lit;       // false: the light adds nothing here
 };
 
-template <typename Dir>
+template <Features F, typename Dir>
 constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, const Vec3<Dir>& n, const Vec3<Dir>& v,
                                  bool has_view, const Material& m) {
     LightTerms out{u1_15::zero(), u1_15::zero(), u1_15::one(), false};
     Vec3<Dir> l{};
-    if (light.type == LightType::directional) {
+    if constexpr (!F.point_lights && !F.spot_lights) {
+        if (light.type != LightType::directional) return out;
+    }
+    if (light.type == LightType::directional || (!F.point_lights && !F.spot_lights)) {
         if constexpr (Dir::frac_bits == 30) {
             l = light.direction;
         } else {
             l = {convert<Dir>(light.direction.x), convert<Dir>(light.direction.y), convert<Dir>(light.direction.z)};
         }
     } else {
+        if (!F.point_lights && light.type == LightType::point) return out;
+        if (!F.spot_lights && light.type == LightType::spot) return out;
         const auto dl = direction_between<Dir>(p, light.position);
         if (dl.length.is_zero()) return out;  // the light sits on the point: no direction
         l = dl.direction;
-        out.scale = attenuation(light.attenuation, dl.length);
-        if (light.type == LightType::spot) {
+        if constexpr (F.attenuation) out.scale = attenuation(light.attenuation, dl.length);
+        if constexpr (F.spot_lights) {
+          if (light.type == LightType::spot) {
             // d = (-L) - axis; |d|^2 = 2(1 - cos alpha), exact in Q.60 (each square >> 2 so three cannot overflow).
             const Vec3<q2_30> d = Vec3<q2_30>{-to_q2_30(l.x), -to_q2_30(l.y), -to_q2_30(l.z)} - light.direction;
             const std::int64_t d2 = ((std::int64_t{d.x.raw} * d.x.raw) >> 2) + ((std::int64_t{d.y.raw} * d.y.raw) >> 2) +
@@ -89,23 +96,32 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
                 const q2_30 cos_alpha = q2_30::from_raw(saturate<std::int32_t>((std::int64_t{1} << 30) - round_shift(d2, 29)));
                 out.scale = out.scale * (*light.falloff)(cos_alpha);
             }
+          }
         }
     }
     const Dir ndl = dot(n, l);
     if (ndl.raw <= 0) return out;
     out.lit = true;
     out.ndl = convert<u1_15>(Fixed<std::int32_t, Dir::frac_bits>::from_raw(ndl.raw));
-    if (has_view && m.has_specular()) {
-        const Dir x = m.model == SpecularModel::phong ? dot(reflect(n, l), v) : dot(n, half_vector(l, v));
-        out.power = (*m.shininess)(to_q2_30(x));
+    if constexpr (F.specular()) {
+        if (has_view && m.has_specular()) {
+            Dir x = Dir::zero();
+            if (m.model == SpecularModel::phong) {
+                if constexpr (F.phong_specular) x = dot(reflect(n, l), v);
+            } else {
+                if constexpr (F.blinn_specular) x = dot(n, half_vector(l, v));
+            }
+            out.power = (*m.shininess)(to_q2_30(x));
+        }
     }
     return out;
 }
 
 }  // namespace detail
 
-// Intensity reflected toward the eye at point s, per channel in [0, 1].
-template <typename Dir = q2_30, int MaxLights>
+// Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
+// (features.hpp); Dir and MaxLights are deduced.
+template <Features F = all_features, typename Dir, int MaxLights>
 constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
                                 const LightSet<MaxLights>& lights) {
     Rgb<u8_24> acc{};
@@ -118,7 +134,7 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
         const int count = lights.count < MaxLights ? lights.count : MaxLights;
         for (int i = 0; i < count; ++i) {
             const Light& light = lights.light[static_cast<unsigned>(i)];
-            const detail::LightTerms t = detail::light_terms(light, s.position, n, view.direction, has_view, m);
+            const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view.direction, has_view, m);
             if (!t.lit || t.scale.raw == 0) continue;
             for (std::size_t c = 0; c < 3; ++c) {
                 // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.

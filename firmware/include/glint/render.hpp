@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "glint/color.hpp"
+#include "glint/features.hpp"
 #include "glint/fixed.hpp"
 #include "glint/geometry.hpp"
 #include "glint/illumination.hpp"
@@ -167,12 +168,18 @@ constexpr void correct_perspective(q2_30 (&l)[3], const std::int64_t (&inv_w)[3]
     for (int k = 0; k < 3; ++k) l[k] = q2_30::from_raw(static_cast<std::int32_t>((q[k] << 30) / sum));
 }
 
-template <typename Format, int MaxLights>
+// Draws one object. F: the features compiled in (features.hpp); Format and MaxLights are deduced.
+template <Features F = all_features, typename Format, int MaxLights>
 constexpr void render(const RenderObject& obj, const Projection& proj, const LightSet<MaxLights>& lights,
                       const RenderTarget<Format>& target, VertexScratch* scratch) {
+    static_assert(F.flat || F.gouraud || F.phong, "render: at least one shading algorithm must be compiled in");
+    if ((obj.shading == Shading::flat && !F.flat) || (obj.shading == Shading::gouraud && !F.gouraud) ||
+        (obj.shading == Shading::phong && !F.phong))
+        return;  // not compiled in: not drawn
     const MeshView& mesh = obj.mesh;
     const Material& mat = *obj.material;
     const Vec3<q16_16> eye{};
+    std::uint16_t* const depth = F.depth_test ? target.depth : nullptr;
     std::uint32_t shaded = 0xFFFFFFFFu;  // the source triangle whose corners are in `corner`
     detail::Corner corner[3];
     Rgb<u1_15> flat_colour{};
@@ -183,66 +190,73 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
     for_each_screen_triangle(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.frame.height, scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
-        if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
-            shaded = t;
-            const Vec3<q16_16>* p[3] = {&scratch[mesh.index[3 * t]].position, &scratch[mesh.index[3 * t + 1]].position,
-                                        &scratch[mesh.index[3 * t + 2]].position};
+        const int W = target.frame.width, H = target.frame.height;
+        if constexpr (F.flat) {
             if (obj.shading == Shading::flat) {
-                Vec3<q16_16> centroid;
-                centroid.x = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->x.raw} + p[1]->x.raw + p[2]->x.raw) / 3));
-                centroid.y = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->y.raw} + p[1]->y.raw + p[2]->y.raw) / 3));
-                centroid.z = q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{p[0]->z.raw} + p[1]->z.raw + p[2]->z.raw) / 3));
-                flat_colour = illuminate(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
-            } else if (per_vertex) {
-                if (!vertex_done) {  // scratch positions are complete once the geometry stage calls back
-                    vertex_done = true;
-                    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i)
-                        scratch[i].colour = illuminate(SurfacePoint<q2_30>{scratch[i].position, apply(obj.normal_matrix, mesh.normals[i])}, eye,
-                                                       mat, lights);
+                if (t != shaded) {  // the model once per source triangle, at its centroid
+                    shaded = t;
+                    const Vec3<q16_16>&p0 = scratch[mesh.index[3 * t]].position, &p1 = scratch[mesh.index[3 * t + 1]].position,
+                                       &p2 = scratch[mesh.index[3 * t + 2]].position;
+                    auto mean = [](q16_16 a, q16_16 b, q16_16 c) {
+                        return q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{a.raw} + b.raw + c.raw) / 3));
+                    };
+                    const Vec3<q16_16> centroid{mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
+                    flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
                 }
-                for (std::uint32_t k = 0; k < 3; ++k) corner[k].colour = scratch[mesh.index[3 * t + k]].colour;
-            } else {
-                for (std::uint32_t k = 0; k < 3; ++k) {
-                    const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
-                    corner[k].normal = n;
-                    corner[k].position = *p[k];
-                    if (obj.shading == Shading::gouraud) corner[k].colour = illuminate(SurfacePoint<q2_30>{*p[k], n}, eye, mat, lights);
-                }
+                rasterize<0, false>(sv, nullptr, W, H, depth, [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y), flat_colour); });
+                return;
             }
         }
-        detail::Corner c[3];
-        std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
-        const bool correct = obj.perspective_correct && proj.perspective && obj.shading != Shading::flat;
-        if (obj.shading != Shading::flat)
+        if constexpr (F.gouraud || F.phong) {
+            if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
+                shaded = t;
+                if (F.gouraud && per_vertex) {
+                    if (!vertex_done) {  // scratch positions are complete once the geometry stage calls back
+                        vertex_done = true;
+                        for (std::uint32_t i = 0; i < mesh.vertex_count; ++i)
+                            scratch[i].colour = illuminate<F>(SurfacePoint<q2_30>{scratch[i].position, apply(obj.normal_matrix, mesh.normals[i])},
+                                                              eye, mat, lights);
+                    }
+                    for (std::uint32_t k = 0; k < 3; ++k) corner[k].colour = scratch[mesh.index[3 * t + k]].colour;
+                } else {
+                    for (std::uint32_t k = 0; k < 3; ++k) {
+                        const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
+                        corner[k].normal = n;
+                        corner[k].position = scratch[mesh.index[3 * t + k]].position;
+                        if (F.gouraud && obj.shading == Shading::gouraud)
+                            corner[k].colour = illuminate<F>(SurfacePoint<q2_30>{corner[k].position, n}, eye, mat, lights);
+                    }
+                }
+            }
+            detail::Corner c[3];
             for (int k = 0; k < 3; ++k) c[k] = detail::blend_corner(clip[k]->b, corner);
-        if (correct) {
-            std::int64_t wmin = clip[0]->w;
-            for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
-            for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
-        }
-        const int W = target.frame.width, H = target.frame.height;
-        if (obj.shading == Shading::flat) {
-            rasterize<0, false>(sv, nullptr, W, H, target.depth,
-                                [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y), flat_colour); });
-        } else if (obj.shading == Shading::gouraud && !correct) {
-            // The lecture's Gouraud: colours stepped along the edges and the scanline.
-            const std::int32_t colours[3][3] = {{c[0].colour.r.raw, c[1].colour.r.raw, c[2].colour.r.raw},
-                                                {c[0].colour.g.raw, c[1].colour.g.raw, c[2].colour.g.raw},
-                                                {c[0].colour.b.raw, c[1].colour.b.raw, c[2].colour.b.raw}};
-            rasterize<3, false>(sv, colours, W, H, target.depth, [&](const BasicFragment<3>& fr) {
-                auto channel = [](std::int32_t x) { return u1_15::from_raw(static_cast<std::uint16_t>(x < 0 ? 0 : (x > 32768 ? 32768 : x))); };
-                Format::store(target.frame.at(fr.x, fr.y), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
-            });
-        } else {
-            rasterize<0, true>(sv, nullptr, W, H, target.depth, [&](const Fragment& fr) {
+            std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
+            const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
+            if (correct) {
+                std::int64_t wmin = clip[0]->w;
+                for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
+                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
+            }
+            if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
+                // The lecture's Gouraud: colours stepped along the edges and the scanline.
+                const std::int32_t colours[3][3] = {{c[0].colour.r.raw, c[1].colour.r.raw, c[2].colour.r.raw},
+                                                    {c[0].colour.g.raw, c[1].colour.g.raw, c[2].colour.g.raw},
+                                                    {c[0].colour.b.raw, c[1].colour.b.raw, c[2].colour.b.raw}};
+                rasterize<3, false>(sv, colours, W, H, depth, [&](const BasicFragment<3>& fr) {
+                    auto channel = [](std::int32_t x) { return u1_15::from_raw(static_cast<std::uint16_t>(x < 0 ? 0 : (x > 32768 ? 32768 : x))); };
+                    Format::store(target.frame.at(fr.x, fr.y), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
+                });
+                return;
+            }
+            rasterize<0, true>(sv, nullptr, W, H, depth, [&](const Fragment& fr) {
                 q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
                 if (correct) correct_perspective(l, inv_w);
-                Rgb<u1_15> colour;
-                if (obj.shading == Shading::gouraud) {
+                Rgb<u1_15> colour{};
+                if (F.gouraud && obj.shading == Shading::gouraud) {
                     colour = detail::blend_colour(l, c);
-                } else {
+                } else if constexpr (F.phong) {
                     const detail::Corner here = detail::blend_geometry(l, c);
-                    colour = illuminate(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                    colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
                 }
                 Format::store(target.frame.at(fr.x, fr.y), colour);
             });

@@ -1,0 +1,32 @@
+// glint/features.hpp — what one instance of the renderer contains, fixed at compile time.
+//
+// Conventions
+//   - illuminate<F>() and render<F>() take a Features value as a template argument (default: everything).
+//     A feature that is off costs nothing: its code is removed by `if constexpr`, its tables are never
+//     referenced. The host tools use all_features with scenes read at run time; firmware baked from one scene
+//     uses exactly the features that scene needs — the same code, specialised.
+//   - What is off behaves as absent: a light of a kind that is off adds nothing, a specular model that is off
+//     adds no highlight, an object whose shading mode is off is not drawn, attenuation off means f_att = 1.
+#pragma once
+
+namespace glint {
+
+struct Features {
+    bool point_lights = true;         // point lights (and positions, distances: needed by spots too)
+    bool spot_lights = true;          // the cone test and the falloff table
+    bool attenuation = true;          // f_att = min(1/(a + b d + c d^2), 1); off: 1 for every light
+    bool phong_specular = true;       // ks·(R·V)^n
+    bool blinn_specular = true;       // ks·(N·H)^n
+    bool flat = true;                 // shading algorithms
+    bool gouraud = true;
+    bool phong = true;
+    bool depth_test = true;           // the 16-bit z-buffer
+    bool perspective_correct = true;  // the per-pixel 1/w correction
+
+    constexpr bool specular() const { return phong_specular || blinn_specular; }
+    friend constexpr bool operator==(const Features&, const Features&) = default;
+};
+
+inline constexpr Features all_features{};
+
+}  // namespace glint
