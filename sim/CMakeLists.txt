@@ -22,7 +22,7 @@ glint_warnings(glint_scene)
 
 # Rendering on the host: the fixed-point core and the double reference, comparison, PNG.
 find_package(PNG REQUIRED)
-add_library(glint_render STATIC render/prepare.cpp render/fixed.cpp render/reference.cpp render/image.cpp)
+add_library(glint_render STATIC render/prepare.cpp render/fixed.cpp render/reference.cpp render/image.cpp render/bake.cpp)
 target_include_directories(glint_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(glint_render PUBLIC glint_accuracy glint_scene glint::core PRIVATE PNG::PNG)
 glint_warnings(glint_render)

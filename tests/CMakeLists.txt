@@ -27,6 +27,26 @@ glint_test(test_images)
 glint_test(test_features)
 target_link_libraries(test_features PRIVATE glint_render)
 target_compile_definitions(test_features PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
+# Baked scenes, generated at build time by the tool under test.
+set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
+file(MAKE_DIRECTORY ${baked_dir})
+foreach(pair "standard.toml:baked_standard:4" "standard_specular.toml:baked_specular:3")
+  string(REPLACE ":" ";" parts ${pair})
+  list(GET parts 0 scene_file)
+  list(GET parts 1 baked_name)
+  list(GET parts 2 baked_frames)
+  add_custom_command(OUTPUT ${baked_dir}/${baked_name}.hpp
+                     COMMAND glint-sim bake ${PROJECT_SOURCE_DIR}/sim/scenes/${scene_file} -o ${baked_dir}/${baked_name}.hpp
+                             --frames ${baked_frames} --name ${baked_name}
+                     DEPENDS glint-sim ${PROJECT_SOURCE_DIR}/sim/scenes/${scene_file}
+                     COMMENT "Baking ${scene_file}")
+  list(APPEND baked_headers ${baked_dir}/${baked_name}.hpp)
+endforeach()
+glint_test(test_baked ${baked_headers})
+target_include_directories(test_baked PRIVATE ${baked_dir})
+target_link_libraries(test_baked PRIVATE glint_render)
+target_compile_definitions(test_baked PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
+
 glint_test(test_normals)
 target_link_libraries(test_normals PRIVATE glint_scene)
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "glint_sim/bake.hpp"
 #include "glint_sim/render.hpp"
 #include "glint_sim/scene.hpp"
 
@@ -169,6 +170,18 @@ int main(int argc, char** argv) {
     gallery->add_option("manifest", manifest, "gallery manifest (TOML), e.g. sim/scenes/gallery.toml")->required();
     gallery->add_option("-o,--output", gallery_out, "directory for the PNGs and README.md");
 
+    std::string bake_scene, bake_out, bake_name = "baked_scene";
+    int bake_frames = 1;
+    CLI::App* bake = app.add_subcommand("bake", "write a scene as a C++ header of constant fixed-point data for firmware (glint/baked.hpp)");
+    bake->add_option("scene", bake_scene, "scene file (TOML)")->required();
+    bake->add_option("-o,--output", bake_out, "header to write")->required();
+    bake->add_option("--frames", bake_frames, "turntable frames to bake")->check(CLI::Range(1, 3600));
+    bake->add_option("--name", bake_name, "name of the C++ struct")->check([](const std::string& s) {
+        bool ok = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
+        for (char c : s) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+        return ok ? std::string() : std::string("must be a C++ identifier");
+    });
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*render) {
@@ -179,6 +192,21 @@ int main(int argc, char** argv) {
             return run_render(scene, out, reference, compare_flag, diff, shading, frame);
         }
         if (*gallery) return run_gallery(manifest, gallery_out);
+        if (*bake) {
+            glint::sim::BakeOptions opt;
+            opt.frames = bake_frames;
+            opt.name = bake_name;
+            opt.source = bake_scene;
+            const std::string text = glint::sim::bake_header(glint::sim::load_scene(bake_scene), opt);
+            const std::string tmp = bake_out + ".tmp";
+            {
+                std::ofstream file(tmp, std::ios::binary);
+                file << text;
+                if (!file) throw std::runtime_error(bake_out + ": cannot write");
+            }
+            std::filesystem::rename(tmp, bake_out);
+            return 0;
+        }
     } catch (const glint::sim::SceneError& e) {
         std::fprintf(stderr, "glint-sim: %s\n", e.what());
         return 2;

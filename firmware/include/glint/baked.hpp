@@ -1,0 +1,65 @@
+// glint/baked.hpp — drawing a scene baked into constant data by `glint-sim bake`.
+//
+// Conventions
+//   - A baked scene is a struct with static constexpr members (the generated header defines it):
+//       using format = <pixel format>;            static constexpr int width, height;
+//       static constexpr Features features;        static constexpr Projection projection;
+//       static constexpr LightSet<N> lights;       (view space)
+//       static constexpr BakedObject objects[];    static constexpr int object_count;
+//       static constexpr BakedPose poses[frames][object_count];   static constexpr int frame_count;
+//       static constexpr Rgb<u1_15> background;    static constexpr int max_vertices;
+//   - render_baked() draws one frame with glint::render<features>: the same code the host runs with all
+//     features, specialised to what the scene uses. The caller owns and clears the frame and depth buffers.
+#pragma once
+
+#include <cstdint>
+
+#include "glint/features.hpp"
+#include "glint/render.hpp"
+
+namespace glint {
+
+struct BakedObject {
+    MeshView mesh;
+    Material material;
+    Shading shading = Shading::gouraud;
+    bool cull_backfaces = true;
+    bool perspective_correct = false;
+};
+
+struct BakedPose {
+    Affine model_view;
+    NormalMatrix normal_matrix;
+};
+
+template <typename Scene>
+constexpr void render_baked(int frame, const RenderTarget<typename Scene::format>& target, VertexScratch* scratch) {
+    const int f = frame % Scene::frame_count;
+    for (int i = 0; i < Scene::object_count; ++i) {
+        const BakedObject& o = Scene::objects[i];
+        const BakedPose& pose = Scene::poses[f][i];
+        RenderObject ro;
+        ro.mesh = o.mesh;
+        ro.model_view = pose.model_view;
+        ro.normal_matrix = pose.normal_matrix;
+        ro.material = &o.material;
+        ro.shading = o.shading;
+        ro.cull_backfaces = o.cull_backfaces;
+        ro.perspective_correct = o.perspective_correct;
+        render<Scene::features>(ro, Scene::projection, Scene::lights, target, scratch);
+    }
+}
+
+// Fills the frame with the scene's background and the depth buffer with "far".
+template <typename Scene>
+constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
+    std::uint8_t px[Scene::format::bytes] = {};
+    Scene::format::store(px, Scene::background);
+    for (int y = 0; y < target.frame.height; ++y)
+        for (int x = 0; x < target.frame.width; ++x)
+            for (int b = 0; b < Scene::format::bytes; ++b) target.frame.at(x, y)[b] = px[b];
+    if (target.depth != nullptr)
+        for (int i = 0; i < target.frame.width * target.frame.height; ++i) target.depth[i] = 0xFFFF;
+}
+
+}  // namespace glint

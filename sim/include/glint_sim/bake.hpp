@@ -1,0 +1,28 @@
+// glint_sim/bake.hpp — a scene written out as constant fixed-point data for firmware (glint/baked.hpp).
+//
+// The header holds the meshes (positions, indices, normals estimated on the host), materials and their
+// power tables (built by the compiler from the exact exponents), the lights in view space, the projection,
+// one pose per object and frame of the turntable, and the Features the scene uses, so the renderer compiled
+// from it contains nothing else. Same scene and options, same bytes.
+#pragma once
+
+#include <string>
+
+#include "glint/features.hpp"
+#include "glint_sim/scene.hpp"
+
+namespace glint::sim {
+
+struct BakeOptions {
+    int frames = 1;                     // turntable frames to bake (poses per object)
+    std::string name = "baked_scene";   // the C++ struct the header defines
+    std::string source;                 // how the header names its scene file (default: scene.source)
+};
+
+// What the scene uses: light kinds, attenuation, specular models, shading modes, perspective correction, and
+// whether it needs a depth buffer at all (not for a single convex object with back faces culled).
+Features scene_features(const Scene& scene);
+
+std::string bake_header(const Scene& scene, const BakeOptions& options);
+
+}  // namespace glint::sim

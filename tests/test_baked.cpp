@@ -1,0 +1,89 @@
+// A baked scene (glint-sim bake, generated at build time) drawn by glint::render_baked on the host gives the
+// same pixels as the host's run-time render of the scene file, frame by frame; the baked feature set is
+// what the scene uses.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "../sim/render/prepare.hpp"
+#include "baked_specular.hpp"
+#include "baked_standard.hpp"
+#include "glint/baked.hpp"
+#include "glint_sim/bake.hpp"
+#include "glint_sim/scene.hpp"
+
+using namespace glint;
+
+namespace {
+
+template <typename Baked>
+std::vector<std::uint8_t> baked_frame(int frame) {
+    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(Baked::width * Baked::height * Baked::format::bytes));
+    std::vector<std::uint16_t> depth(static_cast<std::size_t>(Baked::width * Baked::height));
+    std::vector<VertexScratch> scratch(static_cast<std::size_t>(Baked::max_vertices));
+    const RenderTarget<typename Baked::format> target{{pixels.data(), Baked::width, Baked::height, Baked::width * Baked::format::bytes},
+                                                      Baked::features.depth_test ? depth.data() : nullptr};
+    clear_baked<Baked>(target);
+    render_baked<Baked>(frame, target, scratch.data());
+    return pixels;
+}
+
+template <typename Format>
+std::vector<std::uint8_t> runtime_frame(const sim::Scene& scene, int frame) {
+    sim::RenderOptions opt;
+    opt.frame = frame;
+    const sim::detail::PreparedScene ps = sim::detail::prepare(scene, opt);
+    std::vector<std::uint8_t> pixels(static_cast<std::size_t>(ps.width * ps.height * Format::bytes));
+    std::uint8_t bg[Format::bytes];
+    Format::store(bg, Rgb<u1_15>{u1_15::from_raw(static_cast<std::uint16_t>(scene.background[0] * 32768 + 0.5)),
+                                 u1_15::from_raw(static_cast<std::uint16_t>(scene.background[1] * 32768 + 0.5)),
+                                 u1_15::from_raw(static_cast<std::uint16_t>(scene.background[2] * 32768 + 0.5))});
+    for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = bg[i % Format::bytes];
+    std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
+    for (const auto& o : ps.objects) {
+        std::vector<VertexScratch> scratch(o.positions.size());
+        render(o.render_object(), ps.projection, ps.lights,
+               RenderTarget<Format>{{pixels.data(), ps.width, ps.height, ps.width * Format::bytes}, depth.data()}, scratch.data());
+    }
+    return pixels;
+}
+
+}  // namespace
+
+TEST(Baked, StandardSceneMatchesTheRunTimeRender) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml");
+    for (int frame = 0; frame < baked_standard::frame_count; ++frame)
+        EXPECT_EQ(baked_frame<baked_standard>(frame), runtime_frame<Rgb565>(scene, frame)) << "frame " << frame;
+    // The standard scene is one convex sphere, back faces culled: no depth buffer, directional light only,
+    // diffuse only, Gouraud only.
+    constexpr Features f = baked_standard::features;
+    EXPECT_FALSE(f.depth_test);
+    EXPECT_FALSE(f.point_lights || f.spot_lights || f.attenuation || f.specular() || f.flat || f.phong || f.perspective_correct);
+    EXPECT_TRUE(f.gouraud);
+}
+
+TEST(Baked, SpecularSceneMatchesTheRunTimeRender) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard_specular.toml");
+    for (int frame = 0; frame < baked_specular::frame_count; ++frame)
+        EXPECT_EQ(baked_frame<baked_specular>(frame), runtime_frame<Rgb565>(scene, frame)) << "frame " << frame;
+    EXPECT_TRUE(baked_specular::features.phong_specular);
+    EXPECT_FALSE(baked_specular::features.blinn_specular);
+}
+
+TEST(Baked, FeaturesFollowTheScene) {
+    const sim::Scene spot = sim::load_scene(std::string(GLINT_SCENES) + "/light_spot.toml");
+    const Features f = sim::scene_features(spot);
+    EXPECT_TRUE(f.spot_lights && f.attenuation && f.phong && f.depth_test);
+    EXPECT_FALSE(f.point_lights || f.flat || f.gouraud);
+    const sim::Scene coloured = sim::load_scene(std::string(GLINT_SCENES) + "/coloured_lights.toml");
+    const Features g = sim::scene_features(coloured);
+    EXPECT_TRUE(g.point_lights);
+    EXPECT_FALSE(g.attenuation);  // a = 1, b = c = 0 everywhere
+}
+
+TEST(Baked, SameSceneSameBytes) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml");
+    sim::BakeOptions opt;
+    opt.frames = 2;
+    EXPECT_EQ(sim::bake_header(scene, opt), sim::bake_header(sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml"), opt));
+}
