@@ -12,6 +12,9 @@ option(GLINT_CROSS_CHECK "Compile the core for Cortex-M0+ and check its object c
 include(cmake/GlintWarnings.cmake)
 
 add_subdirectory(firmware)
+if(CMAKE_CROSSCOMPILING)  # a firmware build (cmake/toolchain-arm-none-eabi.cmake): the core and its images only
+  return()
+endif()
 add_subdirectory(sim)
 
 if(GLINT_BUILD_TESTS)

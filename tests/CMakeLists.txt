@@ -87,4 +87,5 @@ endif()
 
 if(GLINT_CROSS_CHECK)
   add_subdirectory(cross)
+  add_subdirectory(firmware)
 endif()

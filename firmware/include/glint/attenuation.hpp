@@ -50,7 +50,9 @@ constexpr std::uint64_t shift_saturate(std::uint64_t p, int s) {
 }
 }  // namespace detail
 
-constexpr u1_15 attenuation(const Attenuation& k, Length d) {
+// Not inlined: one call per light and vertex (or pixel), and a symbol of its own, so the size checks can
+// tell whether a firmware image contains attenuation at all.
+[[gnu::noinline]] constexpr u1_15 attenuation(const Attenuation& k, Length d) {
     // D · 2^16 = a_raw + b_raw · d + c_raw · d^2 with d = mant · 2^exp.
     std::uint64_t den = k.a.raw;
     if (!d.is_zero()) {

@@ -63,6 +63,20 @@ struct LightTerms {
     bool lit;       // false: the light adds nothing here
 };
 
+// The spot factor for direction l to the light: 0 outside the cone, cos^p inside (1 without falloff).
+// Not inlined, so firmware images show whether they contain spotlight code.
+[[gnu::noinline]] constexpr u1_15 spot_factor(const Light& light, const Vec3<q2_30>& l) {
+    // d = (-L) - axis; |d|^2 = 2(1 - cos alpha), exact in Q.60 (each square >> 2 so three cannot overflow).
+    const Vec3<q2_30> d = -l - light.direction;
+    const std::int64_t d2 = ((std::int64_t{d.x.raw} * d.x.raw) >> 2) + ((std::int64_t{d.y.raw} * d.y.raw) >> 2) +
+                            ((std::int64_t{d.z.raw} * d.z.raw) >> 2);
+    const std::int64_t chord2 = (std::int64_t{light.cutoff_chord.raw} * light.cutoff_chord.raw) >> 2;
+    if (d2 > chord2) return u1_15::zero();
+    if (light.falloff == nullptr) return u1_15::one();
+    const q2_30 cos_alpha = q2_30::from_raw(saturate<std::int32_t>((std::int64_t{1} << 30) - round_shift(d2, 29)));
+    return (*light.falloff)(cos_alpha);
+}
+
 template <Features F, typename Dir>
 constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, const Vec3<Dir>& n, const Vec3<Dir>& v,
                                  bool has_view, const Material& m) {
@@ -86,16 +100,9 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
         if constexpr (F.attenuation) out.scale = attenuation(light.attenuation, dl.length);
         if constexpr (F.spot_lights) {
           if (light.type == LightType::spot) {
-            // d = (-L) - axis; |d|^2 = 2(1 - cos alpha), exact in Q.60 (each square >> 2 so three cannot overflow).
-            const Vec3<q2_30> d = Vec3<q2_30>{-to_q2_30(l.x), -to_q2_30(l.y), -to_q2_30(l.z)} - light.direction;
-            const std::int64_t d2 = ((std::int64_t{d.x.raw} * d.x.raw) >> 2) + ((std::int64_t{d.y.raw} * d.y.raw) >> 2) +
-                                    ((std::int64_t{d.z.raw} * d.z.raw) >> 2);
-            const std::int64_t chord2 = (std::int64_t{light.cutoff_chord.raw} * light.cutoff_chord.raw) >> 2;
-            if (d2 > chord2) return out;
-            if (light.falloff != nullptr) {
-                const q2_30 cos_alpha = q2_30::from_raw(saturate<std::int32_t>((std::int64_t{1} << 30) - round_shift(d2, 29)));
-                out.scale = out.scale * (*light.falloff)(cos_alpha);
-            }
+            const u1_15 spot = spot_factor(light, Vec3<q2_30>{to_q2_30(l.x), to_q2_30(l.y), to_q2_30(l.z)});
+            if (spot.raw == 0) return out;
+            out.scale = out.scale * spot;
           }
         }
     }

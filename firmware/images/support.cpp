@@ -1,0 +1,38 @@
+// The four block routines GCC's freestanding contract requires (it emits calls to them for struct copies
+// and zeroing). Plain loops, compiled with -fno-tree-loop-distribute-patterns so they do not call themselves.
+#include <cstddef>
+
+extern "C" {
+
+void* memcpy(void* dst, const void* src, std::size_t n) {
+    auto* d = static_cast<unsigned char*>(dst);
+    const auto* s = static_cast<const unsigned char*>(src);
+    while (n--) *d++ = *s++;
+    return dst;
+}
+
+void* memmove(void* dst, const void* src, std::size_t n) {
+    auto* d = static_cast<unsigned char*>(dst);
+    const auto* s = static_cast<const unsigned char*>(src);
+    if (d < s) {
+        while (n--) *d++ = *s++;
+    } else {
+        while (n--) d[n] = s[n];
+    }
+    return dst;
+}
+
+void* memset(void* dst, int c, std::size_t n) {
+    auto* d = static_cast<unsigned char*>(dst);
+    while (n--) *d++ = static_cast<unsigned char>(c);
+    return dst;
+}
+
+int memcmp(const void* a, const void* b, std::size_t n) {
+    const auto* x = static_cast<const unsigned char*>(a);
+    const auto* y = static_cast<const unsigned char*>(b);
+    for (; n--; ++x, ++y)
+        if (*x != *y) return *x < *y ? -1 : 1;
+    return 0;
+}
+}
