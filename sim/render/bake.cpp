@@ -81,7 +81,13 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
     auto table_for = [&](double e) {
         auto it = tables.find(e);
         if (it != tables.end()) return it->second;
-        const std::string name = "table_" + std::to_string(tables.size());
+        // Named after the exponent (n = 32 -> table_n32, 1.5 -> table_n1p5), so an image's symbols say which
+        // exponents it holds.
+        std::string digits = str(e);
+        for (char& ch : digits)
+            if (ch == '.') ch = 'p';
+            else if (ch == '-' || ch == '+') ch = '_';
+        const std::string name = "table_n" + digits;
         tables.emplace(e, name);
         return name;
     };

@@ -7,7 +7,9 @@ set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
 file(MAKE_DIRECTORY ${baked_dir})
 set(scenes "")
 set(baked_headers "")
-foreach(scene firmware_minimal firmware_full)
+# Variants of the full scene, each with one feature removed: the image loses that feature's code and data.
+set(variants firmware_full_no_spot firmware_full_no_specular firmware_full_no_attenuation)
+foreach(scene firmware_minimal firmware_full ${variants})
   add_custom_command(OUTPUT ${baked_dir}/${scene}.hpp
                      COMMAND glint-sim bake ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml -o ${baked_dir}/${scene}.hpp --frames 4 --name ${scene}
                      DEPENDS glint-sim ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml
@@ -19,11 +21,17 @@ add_custom_target(firmware_baked ALL DEPENDS ${baked_headers})
 
 find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
 # What the minimal scene (one directional light, flat, diffuse) must not contain.
-set(minimal_absent "_data::table_" "PowerTable" "attenuation" "spot_factor" "correct_perspective" "reflect" "half_vector" "rasterize<3"
-    "rasterize<0, true")
-# ... and what the full scene (Phong, Phong specular with two exponents, point and spot lights, attenuation)
-# must contain: the same names, so the check above is not vacuous.
-set(full_present "_data::table_0" "_data::table_1" "_data::table_2" "PowerTable" "attenuation" "spot_factor" "reflect" "rasterize<0, true")
+set(minimal_absent "_data::table_n" "glint::attenuation\\(" "glint::detail::spot_factor" "correct_perspective" "glint::reflect"
+    "glint::half_vector" "glint::rasterize<3" "glint::rasterize<0, true")
+# ... and what the full scene (Phong, Phong specular with n = 32 and 100, point and spot lights with a cos^12
+# falloff, attenuation) must contain: the same names, so the check above is not vacuous.
+set(full_present "_data::table_n32" "_data::table_n100" "_data::table_n12" "glint::attenuation\\(" "glint::detail::spot_factor"
+    "glint::reflect" "glint::rasterize<0, true")
+
+# Asserted sizes of glint's code (.text): the full scene meets its 12 KB target; the minimal one does not
+# meet 2 KB yet, and is held to the best reached so far (README, issue 4).
+set(max_code_firmware_minimal 8192)
+set(max_code_firmware_full 12288)
 foreach(cpu cortex-m0plus cortex-m3)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/${cpu})
   string(REPLACE ";" "|" scene_list "${scenes}")
@@ -46,7 +54,20 @@ foreach(cpu cortex-m0plus cortex-m3)
     endif()
     add_test(NAME firmware.${cpu}.${scene}
              COMMAND ${CMAKE_COMMAND} -DELF=${dir}/firmware/image_${scene}.elf -DNM=${GLINT_ARM_NM} -DNAME=${cpu}.${scene}
-                     "-DABSENT=${absent}" "-DPRESENT=${present}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
+                     "-DABSENT=${absent}" "-DPRESENT=${present}" -DMAX_CODE=${max_code_${scene}}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
     set_tests_properties(firmware.${cpu}.${scene} PROPERTIES ENVIRONMENT "GLINT_REPORT_DIR=${GLINT_REPORT_DIR}")
+  endforeach()
+  # One feature removed at a time: its symbols go, the others stay.
+  set(removed_firmware_full_no_spot "glint::detail::spot_factor" "_data::table_n12")
+  set(kept_firmware_full_no_spot "_data::table_n32" "_data::table_n100" "glint::attenuation\\(" "glint::reflect")
+  set(removed_firmware_full_no_specular "_data::table_n32" "_data::table_n100" "glint::reflect")
+  set(kept_firmware_full_no_specular "_data::table_n12" "glint::attenuation\\(" "glint::detail::spot_factor")
+  set(removed_firmware_full_no_attenuation "glint::attenuation\\(")
+  set(kept_firmware_full_no_attenuation "glint::detail::spot_factor" "glint::reflect" "_data::table_n32")
+  foreach(scene ${variants})
+    add_test(NAME firmware.${cpu}.${scene}
+             COMMAND ${CMAKE_COMMAND} -DELF=${dir}/firmware/image_${scene}.elf -DNM=${GLINT_ARM_NM} -DNAME=${cpu}.${scene}
+                     "-DABSENT=${removed_${scene}}" "-DPRESENT=${kept_${scene}}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_image.cmake)
   endforeach()
 endforeach()

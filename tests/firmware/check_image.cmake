@@ -1,7 +1,7 @@
 # tests/firmware/check_image.cmake — what a linked firmware image contains.
 #
 #   cmake -DELF=<image.elf> -DNM=<arm-none-eabi-nm> -DNAME=<label> [-DABSENT="regex;..."] [-DPRESENT="regex;..."]
-#         -P check_image.cmake
+#         [-DMAX_CODE=<bytes>] -P check_image.cmake
 #
 # Fails if the image holds a floating-point helper, allocation, exception or RTTI machinery, or printf (a linked
 # image defines every routine it calls, so the defined symbols are the whole story), or a symbol matching one
@@ -20,7 +20,8 @@ set(helpers "")
 set(code 0)
 set(consts 0)
 set(mesh 0)
-set(rw 0)
+set(data 0)
+set(bss 0)
 foreach(line IN LISTS lines)
   if(NOT line MATCHES "^([0-9a-f]+) ([0-9a-f]+) ([A-Za-z]) (.*)$")
     continue()  # symbols without a size (section markers, linker symbols)
@@ -52,8 +53,10 @@ foreach(line IN LISTS lines)
     math(EXPR code "${code} + ${size}")
   elseif(type MATCHES "[rRvV]")
     math(EXPR consts "${consts} + ${size}")
+  elseif(type MATCHES "[dD]")
+    math(EXPR data "${data} + ${size}")
   else()
-    math(EXPR rw "${rw} + ${size}")
+    math(EXPR bss "${bss} + ${size}")
   endif()
 endforeach()
 foreach(pattern IN LISTS PRESENT)
@@ -64,7 +67,10 @@ endforeach()
 list(REMOVE_DUPLICATES helpers)
 list(SORT helpers)
 list(JOIN helpers " " helper_text)
-set(report "${NAME}: glint code ${code} B, constant data ${consts} B, data+bss ${rw} B; mesh and poses ${mesh} B (apart); libgcc: ${helper_text}")
+set(report "${NAME}: glint .text ${code} B, .rodata ${consts} B, .data ${data} B, .bss ${bss} B; scene mesh and poses ${mesh} B (apart); libgcc: ${helper_text}")
+if(MAX_CODE AND code GREATER MAX_CODE)
+  list(APPEND failures "glint's code is ${code} B, more than the ${MAX_CODE} B asserted")
+endif()
 message("${report}")
 if(DEFINED ENV{GLINT_REPORT_DIR})
   file(WRITE "$ENV{GLINT_REPORT_DIR}/firmware.${NAME}.txt" "${report}\n")
