@@ -47,6 +47,7 @@ Features scene_features(const Scene& scene) {
     f.phong_specular = f.blinn_specular = false;
     f.flat = f.gouraud = f.phong = false;
     f.perspective_correct = false;
+    f.clipping = true;  // bake_header() drops it when no baked pose needs it
     for (const LightDesc& l : scene.lights) {
         if (l.kind == LightKind::point) f.point_lights = true;
         if (l.kind == LightKind::spot) f.spot_lights = true;
@@ -62,6 +63,20 @@ Features scene_features(const Scene& scene) {
     return f;
 }
 
+namespace {
+// True when every vertex of every object stays inside the view volume in every baked pose.
+bool never_clips(const std::vector<detail::PreparedScene>& frames) {
+    for (const detail::PreparedScene& ps : frames)
+        for (const detail::PreparedObject& o : ps.objects)
+            for (const auto& p : o.positions) {
+                const ClipVertex c = to_clip(ps.projection, apply(o.model_view, p), 0);
+                for (int k = 0; k < 6; ++k)
+                    if (glint::detail::plane_distance(c, k, ps.projection.near.raw, ps.projection.far.raw) < 0) return false;
+            }
+    return true;
+}
+}  // namespace
+
 std::string bake_header(const Scene& scene, const BakeOptions& opt) {
     if (opt.frames < 1 || opt.frames > 3600) throw SceneError(scene.source, 0, "--frames", "must be in [1, 3600]");
     std::vector<detail::PreparedScene> frames;
@@ -71,7 +86,8 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
         frames.push_back(detail::prepare(scene, ro));
     }
     const detail::PreparedScene& ps = frames[0];
-    const Features feat = scene_features(scene);
+    Features feat = scene_features(scene);
+    feat.clipping = !never_clips(frames);
     const std::string& n = opt.name;
     std::ostringstream h;
     h << std::boolalpha;
@@ -167,7 +183,7 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
       << ", .attenuation = " << feat.attenuation << ",\n                                             .phong_specular = " << feat.phong_specular
       << ", .blinn_specular = " << feat.blinn_specular << ", .flat = " << feat.flat << ", .gouraud = " << feat.gouraud
       << ", .phong = " << feat.phong << ",\n                                             .depth_test = " << feat.depth_test
-      << ", .perspective_correct = " << feat.perspective_correct << "};\n";
+      << ", .perspective_correct = " << feat.perspective_correct << ", .clipping = " << feat.clipping << "};\n";
     const Projection& p = ps.projection;
     h << "    static constexpr glint::Projection projection{" << (p.perspective ? "true" : "false") << ", glint::q16_16::from_raw(" << p.sx.raw
       << "), glint::q16_16::from_raw(" << p.sy.raw << "),\n                                                glint::q16_16::from_raw(" << p.near.raw

@@ -30,7 +30,7 @@ set(full_present "_data::table_n32" "_data::table_n100" "_data::table_n12" "glin
 
 # Asserted sizes of glint's code (.text): the full scene meets its 12 KB target; the minimal one does not
 # meet 2 KB yet, and is held to the best reached so far (README, issue 4).
-set(max_code_firmware_minimal 8192)
+set(max_code_firmware_minimal 6144)
 set(max_code_firmware_full 12288)
 foreach(cpu cortex-m0plus cortex-m3)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/${cpu})

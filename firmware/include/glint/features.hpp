@@ -6,7 +6,8 @@
 //     referenced. The host tools use all_features with scenes read at run time; firmware baked from one scene
 //     uses exactly the features that scene needs — the same code, specialised.
 //   - What is off behaves as absent: a light of a kind that is off adds nothing, a specular model that is off
-//     adds no highlight, an object whose shading mode is off is not drawn, attenuation off means f_att = 1.
+//     adds no highlight, an object whose shading mode is off is not drawn, attenuation off means f_att = 1,
+//     clipping off drops a triangle with a vertex outside the view volume.
 #pragma once
 
 namespace glint {
@@ -22,6 +23,8 @@ struct Features {
     bool phong = true;
     bool depth_test = true;           // the 16-bit z-buffer
     bool perspective_correct = true;  // the per-pixel 1/w correction
+    bool clipping = true;             // near/far/guard-band clipping; off: the scene never leaves the view volume
+                                      // (the baker checks every pose), and a triangle that would is dropped
 
     constexpr bool specular() const { return phong_specular || blinn_specular; }
     friend constexpr bool operator==(const Features&, const Features&) = default;

@@ -137,13 +137,15 @@ constexpr int clip_triangle(const Projection& p, const ClipVertex (&in)[3], Clip
     return n;
 }
 
-// Viewport mapping and depth of a vertex inside the view volume.
+// Viewport mapping and depth of a vertex inside the view volume (depth 0 without a depth buffer).
+template <bool Depth = true>
 constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int width, int height) {
     ScreenVertex s;
     const std::int64_t hw = 8 * std::int64_t{width}, hh = 8 * std::int64_t{height};
     const std::int64_t w = c.w > 0 ? c.w : 1;
     s.x = static_cast<std::int32_t>(hw + detail::round_div(hw * c.x, w));
     s.y = static_cast<std::int32_t>(hh - detail::round_div(hh * c.y, w));
+    if constexpr (!Depth) return s;
     // Depth as the ratio num/den in [0, 1]; every factor is below 2^31 (d <= far after clipping), so the
     // products are exact in 64 bits.
     std::int64_t num = c.d - p.near.raw, den = std::int64_t{p.far.raw} - p.near.raw;

@@ -136,7 +136,9 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
 
     const Vec3<Dir> n = normalize(s.normal);
     if (!is_zero(n)) {
-        const auto view = direction_between<Dir>(s.position, eye);
+        // The eye vector only matters for the specular term.
+        DirectionAndLength<Dir> view{};
+        if constexpr (F.specular()) view = direction_between<Dir>(s.position, eye);
         const bool has_view = !view.length.is_zero();
         const int count = lights.count < MaxLights ? lights.count : MaxLights;
         for (int i = 0; i < count; ++i) {

@@ -107,7 +107,7 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 // triangle's corners and its w, and face_normal is the unit normal of the triangle's plane (zero unless
 // need_face_normal). A triangle cut by clipping yields several screen triangles, one after the
 // other. The reference renderer walks the same triangles, so both cover the same pixels.
-template <typename Fn>
+template <Features F = all_features, typename Fn>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
                                         bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn) {
     // Per vertex: view space, and for vertices inside the view volume their screen position, once.
@@ -118,7 +118,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         s.w = c.w;
         s.inside = true;
         for (int k = 0; k < 6 && s.inside; ++k) s.inside = detail::plane_distance(c, k, proj.near.raw, proj.far.raw) >= 0;
-        if (s.inside) s.screen = to_screen(proj, c, width, height);
+        if (s.inside) s.screen = to_screen<F.depth_test>(proj, c, width, height);
     }
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
         const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
@@ -148,13 +148,14 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             fn(t, face, clip, sv);
             continue;
         }
+        if constexpr (!F.clipping) continue;  // cannot happen in a scene baked without clipping
         const ClipVertex cv[3] = {to_clip(proj, p0, 0), to_clip(proj, p1, 1), to_clip(proj, p2, 2)};
         ClipVertex poly[9];
         const int n = clip_triangle(proj, cv, poly);
         for (int f = 1; f + 1 < n; ++f) {
             const ClipVertex* clip[3] = {&poly[0], &poly[f], &poly[f + 1]};
             ScreenVertex sv[3];
-            for (int k = 0; k < 3; ++k) sv[k] = to_screen(proj, *clip[k], width, height);
+            for (int k = 0; k < 3; ++k) sv[k] = to_screen<F.depth_test>(proj, *clip[k], width, height);
             fn(t, face, clip, sv);
         }
     }
@@ -188,7 +189,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     bool vertex_done = false;
 
     const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
-    for_each_screen_triangle(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.frame.height, scratch,
+    for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.frame.height, scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
         const int W = target.frame.width, H = target.frame.height;
         if constexpr (F.flat) {

@@ -140,7 +140,8 @@ constexpr DirectionAndLength<T> normalize_raw(In x, In y, In z, int in_frac) {
 // Unit vector along v (zero for the zero vector).
 template <typename T>
 constexpr Vec3<T> normalize(const Vec3<T>& v) {
-    return detail::normalize_raw<T>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
+    // Through the 64-bit input form, the one direction_between uses too: one instantiation in an image.
+    return detail::normalize_raw<T, std::int64_t>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
 }
 
 // Direction in format Dir from a to b, and the distance |b - a|; positions in signed 32-bit formats, not

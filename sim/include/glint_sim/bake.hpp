@@ -20,7 +20,8 @@ struct BakeOptions {
 };
 
 // What the scene uses: light kinds, attenuation, specular models, shading modes, perspective correction, and
-// whether it needs a depth buffer at all (not for a single convex object with back faces culled).
+// whether it needs a depth buffer at all (not for a single convex object with back faces culled). Clipping
+// stays on here; bake_header() turns it off when no baked pose takes a vertex out of the view volume.
 Features scene_features(const Scene& scene);
 
 std::string bake_header(const Scene& scene, const BakeOptions& options);
