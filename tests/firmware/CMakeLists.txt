@@ -22,7 +22,7 @@ add_custom_target(firmware_baked ALL DEPENDS ${baked_headers})
 find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
 # What the minimal scene (one directional light, flat, diffuse) must not contain.
 set(minimal_absent "_data::table_n" "glint::attenuation\\(" "glint::detail::spot_factor" "correct_perspective" "glint::reflect"
-    "glint::half_vector" "glint::rasterize<3" "glint::rasterize<0, true")
+    "glint::clip_triangle" "glint::half_vector" "glint::rasterize<3" "glint::rasterize<0, true")
 # ... and what the full scene (Phong, Phong specular with n = 32 and 100, point and spot lights with a cos^12
 # falloff, attenuation) must contain: the same names, so the check above is not vacuous.
 set(full_present "_data::table_n32" "_data::table_n100" "_data::table_n12" "glint::attenuation\\(" "glint::detail::spot_factor"
