@@ -134,7 +134,11 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
     Rgb<u8_24> acc{};
     for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
 
-    const Vec3<Dir> n = normalize(s.normal);
+    // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
+    // used as they are: |N|^2 within 2^-(F-4) of 1 costs one dot product instead of a normalisation.
+    const Dir n2 = dot(s.normal, s.normal);
+    constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
+    const Vec3<Dir> n = (n2.raw > one - tol && n2.raw < one + tol) ? s.normal : normalize(s.normal);
     if (!is_zero(n)) {
         // The eye vector only matters for the specular term.
         DirectionAndLength<Dir> view{};
