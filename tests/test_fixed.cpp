@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <random>
 
 #include "glint/fixed.hpp"
@@ -74,4 +75,20 @@ TEST(Fixed, ConvertRoundsAndSaturates) {
     EXPECT_EQ(convert<q2_30>(q2_14::from_raw(-3)).raw, -3 << 16);
     EXPECT_EQ(convert<u1_15>(u8_24::from_raw(0xFFFFFFFFu)).raw, 65535);
     EXPECT_EQ(convert<q2_30>(q20_12::from_real(3.0)).raw, INT32_MAX);
+}
+
+TEST(Integer, BitLengthAndIsqrt) {
+    for (int b = 0; b < 64; ++b)
+        for (std::uint64_t v : {std::uint64_t{1} << b, (std::uint64_t{1} << b) | 1u, (std::uint64_t{1} << b) - 1}) {
+            int want = 0;
+            for (std::uint64_t x = v; x != 0; x >>= 1) ++want;
+            ASSERT_EQ(detail::bit_length(v), want) << v;
+        }
+    for (std::uint32_t v = 0; v < 70000; ++v) {
+        int want = 0;
+        for (std::uint32_t x = v; x != 0; x >>= 1) ++want;
+        ASSERT_EQ(detail::bit_length(v), want) << v;
+        const std::uint64_t r = detail::isqrt(v);
+        ASSERT_TRUE(r * r <= v && (r + 1) * (r + 1) > v) << v;
+    }
 }

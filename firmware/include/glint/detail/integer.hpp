@@ -38,14 +38,19 @@ constexpr W round_shift(W v, int s) {
     return s <= 0 ? v : static_cast<W>((v + (static_cast<W>(1) << (s - 1))) >> s);
 }
 
-// Number of significant bits of v (0 for 0). A loop, not a CLZ: ARMv6-M has no CLZ instruction and the
-// builtin becomes a call to __clzsi2; the values here are normalised once per vector, not per pixel.
+// Number of significant bits of v (0 for 0), by binary search: a few shifts and compares, no CLZ (ARMv6-M has
+// none, and the builtin would become a call to __clzsi2).
 template <typename U>
 constexpr int bit_length(U v) {
     static_assert(std::is_unsigned_v<U>);
     int n = 0;
-    while (v != 0) { v >>= 1; ++n; }
-    return n;
+    for (int step = static_cast<int>(4 * sizeof(U)); step > 0; step /= 2) {
+        if ((v >> step) != 0) {
+            v >>= step;
+            n += step;
+        }
+    }
+    return n + (v != 0 ? 1 : 0);
 }
 
 template <typename S>
