@@ -7,7 +7,7 @@
 //   - NormalMatrix: normals transform by the inverse transpose of M; only its direction matters, so it is
 //     stored scaled to fit q2_30 and the result is renormalised.
 //   - The host composes model and view into one Affine (object space -> view space) and quantizes it;
-//     constant transforms can be made by the compiler with affine() / normal_matrix().
+//     firmware gets them as constant aggregates from the baker (glint/baked.hpp), one per turntable frame.
 #pragma once
 
 #include <cstdint>
