@@ -17,8 +17,9 @@
 //     linearly) or (d - near) / (far - near) (orthographic), as 16 bits.
 //   - Back faces (seen from the eye, by the view-space winding) are culled when asked; with perspective a
 //     triangle faces away when its plane's normal points away from the eye: N·P0 >= 0.
-//   - Costs: per triangle one 64-bit cross product; per vertex one 64-bit division for the screen position
-//     and one for the depth. Clipping costs divisions only for the edges it cuts.
+//   - Costs: per vertex two 64-bit divisions for the screen position and one for the depth (render.hpp maps
+//     each vertex once); per triangle a 64-bit cross product for culling. Clipping costs divisions only for
+//     the edges it cuts.
 #pragma once
 
 #include <cstdint>
