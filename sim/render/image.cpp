@@ -21,8 +21,10 @@ std::string Comparison::summary() const {
     o.precision(3);
     o << "max error (r g b) " << max_error[0] << " " << max_error[1] << " " << max_error[2] << " LSB, mean " << mean_error[0] << " "
       << mean_error[1] << " " << mean_error[2] << " LSB, PSNR ";
-    if (std::isinf(psnr)) o << "inf"; else o << psnr;
-    o << " dB, exact " << 100 * exact_share << " % of " << covered << " covered pixels, coverage mismatches " << coverage_mismatches;
+    if (covered == 0) o << "n/a (nothing covered)";
+    else if (std::isinf(psnr)) o << "inf dB";
+    else o << psnr << " dB";
+    o << ", exact " << 100 * exact_share << " % of " << covered << " covered pixels, coverage mismatches " << coverage_mismatches;
     if (worst_x >= 0) o << ", worst at (" << worst_x << ", " << worst_y << ")";
     return o.str();
 }
