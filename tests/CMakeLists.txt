@@ -50,13 +50,16 @@ target_compile_definitions(test_baked PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR
 glint_test(test_normals)
 target_link_libraries(test_normals PRIVATE glint_scene)
 
-# glint-sim on every bad scene file: exit code 2, the file named, nothing written.
+# glint-sim render and bake on every bad scene file: exit code 2, the file named, nothing written.
 file(GLOB bad_scenes ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.toml)
 foreach(scene IN LISTS bad_scenes)
   get_filename_component(name ${scene} NAME_WE)
   add_test(NAME cli.bad_scene.${name}
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:glint-sim> -DSCENE=${scene}
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${name}.png -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scene.cmake)
+  add_test(NAME cli.bake_bad_scene.${name}
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:glint-sim> -DSCENE=${scene} -DMODE=bake
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_${name}.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scene.cmake)
 endforeach()
 add_test(NAME cli.missing_scene_file
          COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:glint-sim> -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/data/bad/does_not_exist.toml
