@@ -56,13 +56,7 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
         render(o.render_object(), ps.projection, ps.lights, target, scratch.data());
     }
 
-    Image img;
-    img.width = w;
-    img.height = h;
-    img.format = scene.format;
-    img.shade.resize(n * 3);
-    img.pixels.resize(n * 3);
-    img.covered.resize(n);
+    Image img = blank_image(scene);
     const Rgb<u1_15> bg = detail::background(scene);
     for (std::size_t i = 0; i < n; ++i) {
         const Rgb<u1_15> c = detail::Capture::load(&capture[i * 6]);

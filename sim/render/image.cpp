@@ -13,6 +13,18 @@
 
 namespace glint::sim {
 
+Image blank_image(const Scene& scene) {
+    Image img;
+    img.width = scene.width;
+    img.height = scene.height;
+    img.format = scene.format;
+    const std::size_t n = static_cast<std::size_t>(scene.width) * static_cast<std::size_t>(scene.height);
+    img.shade.resize(n * 3);
+    img.pixels.resize(n * 3);
+    img.covered.resize(n);
+    return img;
+}
+
 double Comparison::max_all() const { return std::max({max_error[0], max_error[1], max_error[2]}); }
 
 std::string Comparison::summary() const {

@@ -183,12 +183,7 @@ Image render_reference(const Scene& scene, const RenderOptions& options) {
         });
     }
 
-    Image img;
-    img.width = w;
-    img.height = h;
-    img.format = scene.format;
-    img.shade.resize(n * 3);
-    img.pixels.resize(n * 3);
+    Image img = blank_image(scene);
     img.covered = covered;
     for (std::size_t i = 0; i < n; ++i) {
         const Real3& c = colour[i];

@@ -36,6 +36,9 @@ struct Image {
     std::vector<std::uint8_t> covered;  // 1 where a triangle was drawn
 };
 
+// An image of the scene's size and format, every buffer allocated, nothing covered.
+Image blank_image(const Scene& scene);
+
 Image render_fixed(const Scene& scene, const RenderOptions& options = {});
 Image render_reference(const Scene& scene, const RenderOptions& options = {});
 
