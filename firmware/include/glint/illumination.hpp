@@ -82,15 +82,10 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
                                  bool has_view, const Material& m) {
     LightTerms out{u1_15::zero(), u1_15::zero(), u1_15::one(), false};
     Vec3<Dir> l{};
-    if constexpr (!F.point_lights && !F.spot_lights) {
-        if (light.type != LightType::directional) return out;
-    }
-    if (light.type == LightType::directional || (!F.point_lights && !F.spot_lights)) {
-        if constexpr (Dir::frac_bits == 30) {
-            l = light.direction;
-        } else {
-            l = {convert<Dir>(light.direction.x), convert<Dir>(light.direction.y), convert<Dir>(light.direction.z)};
-        }
+    if (light.type == LightType::directional) {
+        l = {convert<Dir>(light.direction.x), convert<Dir>(light.direction.y), convert<Dir>(light.direction.z)};
+    } else if constexpr (!F.point_lights && !F.spot_lights) {
+        return out;  // no positional light compiled in
     } else {
         if (!F.point_lights && light.type == LightType::point) return out;
         if (!F.spot_lights && light.type == LightType::spot) return out;
@@ -109,7 +104,7 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
     const Dir ndl = dot(n, l);
     if (ndl.raw <= 0) return out;
     out.lit = true;
-    out.ndl = convert<u1_15>(Fixed<std::int32_t, Dir::frac_bits>::from_raw(ndl.raw));
+    out.ndl = convert<u1_15>(ndl);
     if constexpr (F.specular()) {
         if (has_view && m.has_specular()) {
             Dir x = Dir::zero();

@@ -49,9 +49,7 @@ constexpr TriangleCross triangle_cross(const Vec3<q16_16>& p0, const Vec3<q16_16
     TriangleCross c;
     std::int64_t* edges[2] = {a, b};
     for (std::int64_t* e : edges) {
-        std::uint64_t m = 0;
-        for (int k = 0; k < 3; ++k) m = magnitude(e[k]) > m ? magnitude(e[k]) : m;
-        const int sh = bit_length(m) > 30 ? bit_length(m) - 30 : 0;
+        const int sh = excess_bits(e[0], e[1], e[2], 30);
         for (int k = 0; k < 3; ++k) e[k] >>= sh;
         c.shift += sh;
     }
@@ -64,7 +62,7 @@ constexpr TriangleCross triangle_cross(const Vec3<q16_16>& p0, const Vec3<q16_16
 // The unit normal of a triangle's plane (counter-clockwise front), zero when degenerate.
 constexpr Vec3<q2_30> face_normal(const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) {
     const TriangleCross c = triangle_cross(p0, p1, p2);
-    return normalize_raw<q2_30, std::int64_t>(c.x, c.y, c.z, 0).direction;
+    return normalize_raw<q2_30>(c.x, c.y, c.z, 0).direction;
 }
 
 }  // namespace detail

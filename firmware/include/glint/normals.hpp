@@ -73,7 +73,7 @@ constexpr Wide3 cross30(const Vec3<q2_30>& a, const Vec3<q2_30>& b) {
 // Twice the area of triangle t as mantissa · 2^exponent (q16_16² units).
 constexpr Length doubled_area(const MeshView& mesh, std::uint32_t t) {
     const TriangleCross c = triangle_cross(mesh.corner_position(t, 0), mesh.corner_position(t, 1), mesh.corner_position(t, 2));
-    Length l = normalize_raw<q2_30, std::int64_t>(c.x, c.y, c.z, 0).length;
+    Length l = normalize_raw<q2_30>(c.x, c.y, c.z, 0).length;
     l.exp += c.shift;
     return l;
 }
@@ -142,7 +142,7 @@ constexpr void estimate_normals(const MeshView& mesh, NormalWeighting weighting,
                 sum[1] += w * ng.y.raw;
                 sum[2] += w * ng.z.raw;
             }
-            const auto n = detail::normalize_raw<q2_30, std::int64_t>(sum[0], sum[1], sum[2], 0);
+            const auto n = detail::normalize_raw<q2_30>(sum[0], sum[1], sum[2], 0);
             out = n.length.is_zero() ? nf : n.direction;
         }
     }

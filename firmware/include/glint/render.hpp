@@ -128,15 +128,12 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         if (cull_backfaces) {
             // Only the sign matters: the cross product brought below 2^30, then its dot with P0 (perspective)
             // or its z (orthographic).
-            std::uint64_t m = detail::magnitude(cross.x);
-            m = detail::magnitude(cross.y) > m ? detail::magnitude(cross.y) : m;
-            m = detail::magnitude(cross.z) > m ? detail::magnitude(cross.z) : m;
-            const int sh = detail::bit_length(m) > 30 ? detail::bit_length(m) - 30 : 0;
+            const int sh = detail::excess_bits(cross.x, cross.y, cross.z, 30);
             const std::int64_t cx = cross.x >> sh, cy = cross.y >> sh, cz = cross.z >> sh;
             const std::int64_t facing = proj.perspective ? cx * (p0.x.raw >> 2) + cy * (p0.y.raw >> 2) + cz * (p0.z.raw >> 2) : -cz;
             if (facing >= 0) continue;
         }
-        const Vec3<q2_30> face = need_face_normal ? detail::normalize_raw<q2_30, std::int64_t>(cross.x, cross.y, cross.z, 0).direction : Vec3<q2_30>{};
+        const Vec3<q2_30> face = need_face_normal ? detail::normalize_raw<q2_30>(cross.x, cross.y, cross.z, 0).direction : Vec3<q2_30>{};
         if (v[0]->inside && v[1]->inside && v[2]->inside) {  // the common case: no clipping
             ClipVertex cv[3];
             const ClipVertex* clip[3] = {&cv[0], &cv[1], &cv[2]};
@@ -161,12 +158,14 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
     }
 }
 
-// Perspective-correct weights from screen-space ones: λ_k / w_k renormalised (inv_w_k ∝ 1/w_k, q2_30).
+// Perspective-correct weights from screen-space ones: λ_k / w_k renormalised (inv_w_k ∝ 1/w_k, q2_30). One
+// division per pixel (a reciprocal of the sum), then products: q_k <= sum, so q_k · 2^60 / sum <= 2^60.
 constexpr void correct_perspective(q2_30 (&l)[3], const std::int64_t (&inv_w)[3]) {
     std::int64_t q[3], sum = 0;
     for (int k = 0; k < 3; ++k) sum += q[k] = detail::round_shift(std::int64_t{l[k].raw} * inv_w[k], 30);
     if (sum <= 0) return;
-    for (int k = 0; k < 3; ++k) l[k] = q2_30::from_raw(static_cast<std::int32_t>((q[k] << 30) / sum));
+    const std::int64_t recip = (std::int64_t{1} << 60) / sum;
+    for (int k = 0; k < 3; ++k) l[k] = q2_30::from_raw(static_cast<std::int32_t>(detail::round_shift(q[k] * recip, 30)));
 }
 
 // Draws one object. F: the features compiled in (features.hpp); Format and MaxLights are deduced.

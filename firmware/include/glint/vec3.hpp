@@ -96,21 +96,18 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
 }
 
 // Direction of (x, y, z), whose raw integers are in units of 2^-in_frac, into format T; and its length.
-template <typename T, typename In>
-constexpr DirectionAndLength<T> normalize_raw(In x, In y, In z, int in_frac) {
+template <typename T>
+constexpr DirectionAndLength<T> normalize_raw(std::int64_t x, std::int64_t y, std::int64_t z, int in_frac) {
     constexpr int F = T::frac_bits;
     using W = wide_t<typename T::rep>;
     using UW = std::make_unsigned_t<W>;
-    using UIn = std::make_unsigned_t<In>;
-    UIn m = magnitude(x);
-    if (magnitude(y) > m) m = magnitude(y);
-    if (magnitude(z) > m) m = magnitude(z);
+    const std::uint64_t m = max_magnitude(x, y, z);
     if (m == 0) return {};
     // Shift so the largest component has exactly F significant bits: exact for a left shift, rounded otherwise.
     const int sh = F - bit_length(m);
-    auto adjust = [sh](In c) -> W {
+    auto adjust = [sh](std::int64_t c) -> W {
         if (sh >= 0) return static_cast<W>(static_cast<W>(c) * (W{1} << sh));
-        return static_cast<W>(round_shift(static_cast<std::int64_t>(c), -sh));
+        return static_cast<W>(round_shift(c, -sh));
     };
     const W cx = adjust(x), cy = adjust(y), cz = adjust(z);
     const UW s = static_cast<UW>(cx * cx) + static_cast<UW>(cy * cy) + static_cast<UW>(cz * cz);
@@ -140,8 +137,7 @@ constexpr DirectionAndLength<T> normalize_raw(In x, In y, In z, int in_frac) {
 // Unit vector along v (zero for the zero vector).
 template <typename T>
 constexpr Vec3<T> normalize(const Vec3<T>& v) {
-    // Through the 64-bit input form, the one direction_between uses too: one instantiation in an image.
-    return detail::normalize_raw<T, std::int64_t>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
+    return detail::normalize_raw<T>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
 }
 
 // Direction in format Dir from a to b, and the distance |b - a|; positions in signed 32-bit formats, not
@@ -154,7 +150,7 @@ constexpr DirectionAndLength<Dir> direction_between(const Vec3<PA>& a, const Vec
     constexpr int f = PA::frac_bits > PB::frac_bits ? PA::frac_bits : PB::frac_bits;
     auto up_a = [](std::int64_t r) { return r * (std::int64_t{1} << (f - PA::frac_bits)); };
     auto up_b = [](std::int64_t r) { return r * (std::int64_t{1} << (f - PB::frac_bits)); };
-    return detail::normalize_raw<Dir, std::int64_t>(up_b(b.x.raw) - up_a(a.x.raw), up_b(b.y.raw) - up_a(a.y.raw),
+    return detail::normalize_raw<Dir>(up_b(b.x.raw) - up_a(a.x.raw), up_b(b.y.raw) - up_a(a.y.raw),
                                                     up_b(b.z.raw) - up_a(a.z.raw), f);
 }
 

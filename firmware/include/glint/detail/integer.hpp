@@ -59,6 +59,20 @@ constexpr std::make_unsigned_t<S> magnitude(S v) {
     return v < 0 ? static_cast<U>(U{0} - static_cast<U>(v)) : static_cast<U>(v);
 }
 
+// The largest magnitude of three values.
+constexpr std::uint64_t max_magnitude(std::int64_t x, std::int64_t y, std::int64_t z) {
+    std::uint64_t m = magnitude(x);
+    if (magnitude(y) > m) m = magnitude(y);
+    if (magnitude(z) > m) m = magnitude(z);
+    return m;
+}
+
+// How far three values must be shifted right so that the largest magnitude fits in `bits` bits (0 if it does).
+constexpr int excess_bits(std::int64_t x, std::int64_t y, std::int64_t z, int bits) {
+    const int n = bit_length(max_magnitude(x, y, z));
+    return n > bits ? n - bits : 0;
+}
+
 // Floor of the square root of a 64-bit value, digit by digit (exact; 32 iterations of shifts and compares).
 constexpr std::uint32_t isqrt(std::uint64_t v) {
     std::uint64_t root = 0;
