@@ -35,9 +35,7 @@ std::vector<std::uint8_t> runtime_frame(const sim::Scene& scene, int frame) {
     const sim::detail::PreparedScene ps = sim::detail::prepare(scene, opt);
     std::vector<std::uint8_t> pixels(static_cast<std::size_t>(ps.width * ps.height * Format::bytes));
     std::uint8_t bg[Format::bytes];
-    Format::store(bg, Rgb<u1_15>{u1_15::from_raw(static_cast<std::uint16_t>(scene.background[0] * 32768 + 0.5)),
-                                 u1_15::from_raw(static_cast<std::uint16_t>(scene.background[1] * 32768 + 0.5)),
-                                 u1_15::from_raw(static_cast<std::uint16_t>(scene.background[2] * 32768 + 0.5))});
+    Format::store(bg, ps.background);
     for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = bg[i % Format::bytes];
     std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
     for (const auto& o : ps.objects) {

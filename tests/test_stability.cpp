@@ -269,6 +269,25 @@ TEST(Stability, SpotCutoffZeroAndNinetyDegrees) {
     EXPECT_EQ(behind.fixed, 0);
 }
 
+// A cone of 1e-6 rad: cos(theta_c) = 1 - 5e-13 is below q2_30's resolution, so only the chord test can
+// separate points at half and twice the cut-off angle; the fixed point must agree with the judge on both.
+TEST(Stability, MicroradianSpotCone) {
+    Light L = point(0, 0, 0, 1);
+    L.type = LightType::spot;
+    L.direction = unit_vector<q2_30>(0, 0, -1);
+    L.cutoff_chord = quantize<q2_30>(2 * std::sin(1e-6 / 2));
+    Scene s(0, 1, 0, nullptr, 1);
+    s.add(L);
+    const auto inside = s.shade(at(0.5e-6 * 100, 0, -100), up, at(0, 0, 1));   // 0.5e-6 rad off the axis
+    const auto outside = s.shade(at(2e-6 * 100, 0, -100), up, at(0, 0, 1));    // 2e-6 rad off the axis
+    record("spot cone 1e-6 rad, 0.5e-6 off the axis", inside, "lit, as the judge");
+    record("spot cone 1e-6 rad, 2e-6 off the axis", outside, "dark, as the judge");
+    EXPECT_GT(inside.judge, 100);
+    EXPECT_LE(inside.error(), 0.5);
+    EXPECT_EQ(outside.judge, 0);
+    EXPECT_EQ(outside.fixed, 0);
+}
+
 TEST(Stability, HdrIntensitySixteen) {
     Scene s(0, 0.05, 0.01, &table_32, 32);
     s.add(directional(0.5, 0.2, 1, 16));

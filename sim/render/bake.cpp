@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "prepare.hpp"
 
@@ -33,6 +34,35 @@ std::string str(double v) {
 
 const char* format_type(PixelFormat f) {
     return f == PixelFormat::rgb565 ? "glint::Rgb565" : f == PixelFormat::grey8 ? "glint::Grey8" : "glint::Rgb888";
+}
+
+// C++ literals of fixed-point values, fully qualified so they read the same anywhere in the header.
+template <typename T>
+const char* type_name() {
+    if constexpr (std::is_same_v<T, q16_16>) return "glint::q16_16";
+    else if constexpr (std::is_same_v<T, q20_12>) return "glint::q20_12";
+    else if constexpr (std::is_same_v<T, q2_30>) return "glint::q2_30";
+    else if constexpr (std::is_same_v<T, u16_16>) return "glint::u16_16";
+    else if constexpr (std::is_same_v<T, u1_15>) return "glint::u1_15";
+    else return "glint::u5_11";
+}
+template <typename R, int F>
+std::string lit(Fixed<R, F> v) {
+    return std::string(type_name<Fixed<R, F>>()) + "::from_raw(" + std::to_string(v.raw) + (std::is_unsigned_v<R> ? "u)" : ")");
+}
+template <typename T>
+std::string lit(const Vec3<T>& v) {
+    return "{" + lit(v.x) + ", " + lit(v.y) + ", " + lit(v.z) + "}";
+}
+template <typename T>
+std::string lit(const Rgb<T>& c) {
+    return std::string("glint::Rgb<") + type_name<T>() + ">{" + lit(c.r) + ", " + lit(c.g) + ", " + lit(c.b) + "}";
+}
+template <typename T>
+std::string lit(const T (&m)[3][3]) {
+    std::string s = "{";
+    for (int r = 0; r < 3; ++r) s += std::string(r ? ", " : "") + "{" + lit(m[r][0]) + ", " + lit(m[r][1]) + ", " + lit(m[r][2]) + "}";
+    return s + "}";
 }
 
 const char* shading_name(glint::Shading s) {
@@ -119,22 +149,21 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
       << "// " << scene.width << " x " << scene.height << " " << format_type(scene.format) << ", " << scene.lights.size() << " lights, "
       << scene.objects.size() << " objects, " << opt.frames << " frames. Fixed-point data; see glint/baked.hpp.\n"
       << "#pragma once\n\n#include <cstdint>\n\n#include \"glint/baked.hpp\"\n#include \"glint/power_table.hpp\"\n\n"
-      << "namespace " << n << "_data {\n\n"
-      << "using glint::q16_16;\nusing glint::q20_12;\nusing glint::q2_30;\nusing glint::u16_16;\nusing glint::u1_15;\nusing glint::u5_11;\n\n";
+      << "namespace " << n << "_data {\n\n";
     for (const auto& [e, name] : tables) h << "inline constexpr glint::PowerTable<> " << name << " = glint::power_table(" << str(e) << ");\n";
     if (!tables.empty()) h << "\n";
 
     for (std::size_t i = 0; i < ps.objects.size(); ++i) {
         const detail::PreparedObject& o = ps.objects[i];
         h << "// object " << i << ": " << o.desc->name << ", " << o.positions.size() << " vertices, " << o.index.size() / 3 << " triangles\n";
-        h << "inline constexpr glint::Vec3<q16_16> positions_" << i << "[] = {\n";
-        for (const auto& p : o.positions) h << "    {q16_16::from_raw(" << p.x.raw << "), q16_16::from_raw(" << p.y.raw << "), q16_16::from_raw(" << p.z.raw << ")},\n";
+        h << "inline constexpr glint::Vec3<glint::q16_16> positions_" << i << "[] = {\n";
+        for (const auto& p : o.positions) h << "    " << lit(p) << ",\n";
         h << "};\ninline constexpr std::uint16_t index_" << i << "[] = {";
         for (std::size_t k = 0; k < o.index.size(); ++k) h << (k % 24 == 0 ? "\n    " : " ") << o.index[k] << ",";
         const bool per_vertex = !o.vertex_normals.empty();
         const auto& normals = per_vertex ? o.vertex_normals : o.corner_normals;
-        h << "\n};\ninline constexpr glint::Vec3<q2_30> normals_" << i << "[] = {\n";
-        for (const auto& v : normals) h << "    {q2_30::from_raw(" << v.x.raw << "), q2_30::from_raw(" << v.y.raw << "), q2_30::from_raw(" << v.z.raw << ")},\n";
+        h << "\n};\ninline constexpr glint::Vec3<glint::q2_30> normals_" << i << "[] = {\n";
+        for (const auto& v : normals) h << "    " << lit(v) << ",\n";
         h << "};\n";
         if (!per_vertex) {
             h << "inline constexpr std::uint16_t normal_index_" << i << "[] = {";
@@ -143,37 +172,6 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
         }
         h << "\n";
     }
-
-    auto fixed_rgb15 = [](const Rgb<u1_15>& c) {
-        return "glint::Rgb<glint::u1_15>{glint::u1_15::from_raw(" + std::to_string(c.r.raw) + "), glint::u1_15::from_raw(" + std::to_string(c.g.raw) +
-               "), glint::u1_15::from_raw(" + std::to_string(c.b.raw) + ")}";
-    };
-    auto fixed_rgb11 = [](const Rgb<u5_11>& c) {
-        return "glint::Rgb<glint::u5_11>{glint::u5_11::from_raw(" + std::to_string(c.r.raw) + "), glint::u5_11::from_raw(" + std::to_string(c.g.raw) +
-               "), glint::u5_11::from_raw(" + std::to_string(c.b.raw) + ")}";
-    };
-    auto affine = [](const Affine& a) {
-        std::ostringstream o;
-        o << "{{";
-        for (int r = 0; r < 3; ++r) {
-            o << (r ? ", " : "") << "{";
-            for (int c = 0; c < 3; ++c) o << (c ? ", " : "") << "glint::q16_16::from_raw(" << a.m[r][c].raw << ")";
-            o << "}";
-        }
-        o << "}, {glint::q16_16::from_raw(" << a.t.x.raw << "), glint::q16_16::from_raw(" << a.t.y.raw << "), glint::q16_16::from_raw(" << a.t.z.raw << ")}}";
-        return o.str();
-    };
-    auto normal_matrix = [](const NormalMatrix& a) {
-        std::ostringstream o;
-        o << "{{";
-        for (int r = 0; r < 3; ++r) {
-            o << (r ? ", " : "") << "{";
-            for (int c = 0; c < 3; ++c) o << (c ? ", " : "") << "glint::q2_30::from_raw(" << a.m[r][c].raw << ")";
-            o << "}";
-        }
-        o << "}}";
-        return o.str();
-    };
 
     h << "}  // namespace " << n << "_data\n\n"
       << "struct " << n << " {\n"
@@ -185,30 +183,24 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
       << ", .phong = " << feat.phong << ",\n                                             .depth_test = " << feat.depth_test
       << ", .perspective_correct = " << feat.perspective_correct << ", .clipping = " << feat.clipping << "};\n";
     const Projection& p = ps.projection;
-    h << "    static constexpr glint::Projection projection{" << (p.perspective ? "true" : "false") << ", glint::q16_16::from_raw(" << p.sx.raw
-      << "), glint::q16_16::from_raw(" << p.sy.raw << "),\n                                                glint::q16_16::from_raw(" << p.near.raw
-      << "), glint::q16_16::from_raw(" << p.far.raw << ")};\n";
-    h << "    static constexpr glint::Rgb<glint::u1_15> background = " << "glint::Rgb<glint::u1_15>{glint::u1_15::from_raw("
-      << static_cast<int>(std::floor(scene.background[0] * 32768 + 0.5)) << "), glint::u1_15::from_raw(" << static_cast<int>(std::floor(scene.background[1] * 32768 + 0.5))
-      << "), glint::u1_15::from_raw(" << static_cast<int>(std::floor(scene.background[2] * 32768 + 0.5)) << ")};\n";
+    h << "    static constexpr glint::Projection projection{" << p.perspective << ", " << lit(p.sx) << ", " << lit(p.sy)
+      << ",\n                                                " << lit(p.near) << ", " << lit(p.far) << "};\n";
+    h << "    static constexpr glint::Rgb<glint::u1_15> background = " << lit(ps.background) << ";\n";
 
     // Lights (view space).
     const int light_capacity = ps.lights.count > 0 ? ps.lights.count : 1;
-    h << "    static constexpr glint::LightSet<" << light_capacity << "> lights = [] {\n        using namespace " << n << "_data;\n"
-      << "        glint::LightSet<" << light_capacity << "> s{};\n        s.ambient = " << fixed_rgb11(ps.lights.ambient) << ";\n"
+    h << "    static constexpr glint::LightSet<" << light_capacity << "> lights = [] {\n"
+      << "        glint::LightSet<" << light_capacity << "> s{};\n        s.ambient = " << lit(ps.lights.ambient) << ";\n"
       << "        s.count = " << int{ps.lights.count} << ";\n";
     for (int i = 0; i < ps.lights.count; ++i) {
         const Light& l = ps.lights.light[i];
         const char* type = l.type == LightType::directional ? "directional" : l.type == LightType::point ? "point" : "spot";
-        h << "        s.light[" << i << "] = {glint::LightType::" << type << ", " << fixed_rgb11(l.intensity) << ",\n"
-          << "                      {q2_30::from_raw(" << l.direction.x.raw << "), q2_30::from_raw(" << l.direction.y.raw << "), q2_30::from_raw("
-          << l.direction.z.raw << ")},\n"
-          << "                      {q20_12::from_raw(" << l.position.x.raw << "), q20_12::from_raw(" << l.position.y.raw << "), q20_12::from_raw("
-          << l.position.z.raw << ")},\n"
-          << "                      {u16_16::from_raw(" << l.attenuation.a.raw << "u), u16_16::from_raw(" << l.attenuation.b.raw
-          << "u), u16_16::from_raw(" << l.attenuation.c.raw << "u)},\n"
-          << "                      q2_30::from_raw(" << l.cutoff_chord.raw << "), "
-          << (falloff_table[static_cast<std::size_t>(i)].empty() ? "nullptr" : "&" + falloff_table[static_cast<std::size_t>(i)]) << "};\n";
+        h << "        s.light[" << i << "] = {glint::LightType::" << type << ", " << lit(l.intensity) << ",\n"
+          << "                      " << lit(l.direction) << ",\n                      " << lit(l.position) << ",\n"
+          << "                      {" << lit(l.attenuation.a) << ", " << lit(l.attenuation.b) << ", " << lit(l.attenuation.c) << "},\n"
+          << "                      " << lit(l.cutoff_chord) << ", "
+          << (falloff_table[static_cast<std::size_t>(i)].empty() ? "nullptr" : "&" + n + "_data::" + falloff_table[static_cast<std::size_t>(i)])
+          << "};\n";
     }
     h << "        return s;\n    }();\n";
 
@@ -222,8 +214,8 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
         const bool per_vertex = !o.vertex_normals.empty();
         h << "        {{" << n << "_data::positions_" << i << ", " << o.positions.size() << ", " << n << "_data::index_" << i << ", "
           << o.index.size() / 3 << ", " << n << "_data::normals_" << i << ", " << (per_vertex ? "nullptr" : n + "_data::normal_index_" + std::to_string(i))
-          << "},\n         {" << fixed_rgb15(o.material.ka) << ",\n          " << fixed_rgb15(o.material.kd) << ",\n          "
-          << fixed_rgb15(o.material.ks) << ",\n          "
+          << "},\n         {" << lit(o.material.ka) << ",\n          " << lit(o.material.kd) << ",\n          " << lit(o.material.ks)
+          << ",\n          "
           << (material_table[i].empty() ? "nullptr" : "&" + n + "_data::" + material_table[i]) << ", glint::SpecularModel::"
           << (o.material.model == SpecularModel::phong ? "phong" : "blinn_phong") << "},\n         " << shading_name(o.core_shading()) << ", "
           << (o.desc->cull_backfaces ? "true" : "false") << ", " << (o.desc->perspective_correct ? "true" : "false") << "},\n";
@@ -236,7 +228,8 @@ std::string bake_header(const Scene& scene, const BakeOptions& opt) {
     for (const detail::PreparedScene& f : frames) {
         h << "        {";
         for (std::size_t i = 0; i < f.objects.size(); ++i)
-            h << (i ? ",\n         " : "") << "{" << affine(f.objects[i].model_view) << ",\n          " << normal_matrix(f.objects[i].normal_matrix) << "}";
+            h << (i ? ",\n         " : "") << "{{" << lit(f.objects[i].model_view.m) << ", " << lit(f.objects[i].model_view.t) << "},\n          {"
+              << lit(f.objects[i].normal_matrix.m) << "}}";
         h << "},\n";
     }
     h << "    };\n};\n";

@@ -38,10 +38,6 @@ void to_display(PixelFormat f, Rgb<u1_15> c, std::uint8_t* rgb) {
     Rgb888::store(rgb, shown);
 }
 
-Rgb<u1_15> background(const Scene& s) {
-    return {quantize<u1_15>(s.background[0]), quantize<u1_15>(s.background[1]), quantize<u1_15>(s.background[2])};
-}
-
 }  // namespace detail
 
 Image render_fixed(const Scene& scene, const RenderOptions& options) {
@@ -57,7 +53,7 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
     }
 
     Image img = blank_image(scene);
-    const Rgb<u1_15> bg = detail::background(scene);
+    const Rgb<u1_15> bg = ps.background;
     for (std::size_t i = 0; i < n; ++i) {
         const Rgb<u1_15> c = detail::Capture::load(&capture[i * 6]);
         const bool drawn = c.r.raw != 0xFFFF;

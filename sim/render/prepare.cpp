@@ -113,6 +113,7 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
     PreparedScene out;
     out.width = scene.width;
     out.height = scene.height;
+    out.background = rgb15(scene, scene.background, "image.background");
 
     // Camera: view = rows (right, up, -forward), translation -R·position.
     const Camera& cam = scene.camera;

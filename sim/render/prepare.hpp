@@ -41,6 +41,7 @@ struct PreparedScene {
     LightSet<max_lights> lights;  // view space
     std::vector<std::unique_ptr<PowerTable<>>> falloff_tables;
     std::vector<PreparedObject> objects;
+    Rgb<u1_15> background;  // where no object is
     M3 view_linear{};  // world -> view, double, for the reference's lights
     Real3 view_translate{};
 };

@@ -48,7 +48,7 @@ struct RenderTarget {
     std::uint16_t* depth = nullptr;  // width x height, cleared to 0xFFFF by the caller; null: no depth test
 };
 
-// One entry per mesh vertex, supplied by the caller (about 40 bytes).
+// One entry per mesh vertex, supplied by the caller.
 struct VertexScratch {
     Vec3<q16_16> position;  // view space
     ScreenVertex screen;    // snapped, when `inside`
