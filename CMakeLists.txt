@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GLINT_BUILD_TESTS "Build the test suite" ON)
 option(GLINT_CROSS_CHECK "Compile the core for Cortex-M0+ and check its object code (needs arm-none-eabi-g++)" ON)
+option(GLINT_QEMU_TESTS "With GLINT_CROSS_CHECK: run the board images in QEMU (needs qemu-system-arm and python3)" ON)
 
 include(cmake/GlintWarnings.cmake)
 

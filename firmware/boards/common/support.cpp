@@ -1,5 +1,6 @@
 // The four block routines GCC's freestanding contract requires (it emits calls to them for struct copies
 // and zeroing). Plain loops, compiled with -fno-tree-loop-distribute-patterns so they do not call themselves.
+// Linked into every firmware image: the size images (firmware/images/) and the board images alike.
 #include <cstddef>
 
 extern "C" {
