@@ -12,10 +12,12 @@ add_executable(glint-accuracy tools/glint_accuracy.cpp)
 target_link_libraries(glint-accuracy PRIVATE glint_accuracy CLI11::CLI11)
 glint_warnings(glint-accuracy)
 
-# Scenes: the TOML scene format, built-in primitives, Wavefront OBJ meshes.
+# Scenes: the TOML scene format, built-in primitives (the teapot's patches read from an Open Inventor file),
+# Wavefront OBJ meshes.
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
-add_library(glint_scene STATIC scene/scene_loader.cpp scene/primitives.cpp scene/obj.cpp)
+add_library(glint_scene STATIC scene/scene_loader.cpp scene/primitives.cpp scene/teapot.cpp scene/inventor.cpp
+                               scene/obj.cpp)
 target_include_directories(glint_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(glint_scene PRIVATE tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader)
 glint_warnings(glint_scene)

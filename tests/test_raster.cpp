@@ -174,14 +174,19 @@ TEST(Raster, EdgeWalkIsExact) {
         const std::uint32_t span = i % 2 ? 200u : 300000u;
         const ScreenVertex top = sv(static_cast<std::int32_t>(rng() % (2u * span)) - static_cast<std::int32_t>(span), static_cast<std::int32_t>(rng() % 4000u) - 2000);
         const ScreenVertex bot = sv(static_cast<std::int32_t>(rng() % (2u * span)) - static_cast<std::int32_t>(span), top.y + 1 + static_cast<std::int32_t>(rng() % 3000u));
-        detail::EdgeWalker e;
-        std::int64_t y = 16 * detail::ceil_div(top.y - 8, 16) + 8;
+        detail::EdgeWalker<std::int64_t> e;
+        detail::EdgeWalker<std::int32_t> e32;  // the narrow walk, where its range allows (span 200)
+        std::int64_t y = 16 * detail::ceil_div<std::int64_t>(top.y - 8, 16) + 8;
         e.start(top, bot, y);
-        for (; y < bot.y; y += 16, e.next()) {
+        e32.start(top, bot, static_cast<std::int32_t>(y));
+        for (; y < bot.y; y += 16, e.next(), e32.next()) {
             const std::int64_t dx = bot.x - top.x, dy = bot.y - top.y;
             ASSERT_EQ(e.q, ceil_div((std::int64_t{top.x} - 8) * dy + (y - top.y) * dx, 16 * dy)) << i;
             ASSERT_GE(e.r, 0);
             ASSERT_LT(e.r, e.d);
+            if (span == 200u) {
+                ASSERT_EQ(e32.q, e.q) << i;
+            }
         }
     }
 }

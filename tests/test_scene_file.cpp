@@ -1,18 +1,23 @@
-// Scene files (sim/scenes/FORMAT.md): primitives, OBJ meshes, load_scene() and every class of error.
+// Scene files (sim/scenes/FORMAT.md): primitives, OBJ meshes, load_scene() and every class of error; the
+// teapot and its patch files.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -242,15 +247,6 @@ TEST(Primitives, PlaneFacesUp) {
     EXPECT_EQ(m.positions.back(), (Real3{2, 0, 1}));
     ASSERT_EQ(m.normals.size(), m.positions.size());
     for (const Real3& n : m.normals) EXPECT_EQ(n, (Real3{0, 1, 0}));
-}
-
-TEST(Primitives, TeapotIsNotAvailable) {
-    try {
-        teapot(8);
-        ADD_FAILURE() << "teapot() returned";
-    } catch (const std::runtime_error& e) {
-        EXPECT_STREQ(e.what(), "teapot: not available");
-    }
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -587,8 +583,9 @@ TEST(SceneFile, TheFormatDocumentsExampleLoads) {
         const Scene s = load_scene(path);
         EXPECT_EQ(s.lights.size(), 3u);
         EXPECT_EQ(s.materials.size(), 2u);
-        EXPECT_EQ(s.objects.size(), 4u);
+        EXPECT_EQ(s.objects.size(), 5u);
         EXPECT_EQ(s.objects[0].mesh.positions.size(), 994u);
+        EXPECT_EQ(s.objects[4].mesh.triangles.size(), 64u * 36u - 8u * 6u);
     } catch (const SceneError& e) {
         ADD_FAILURE() << e.what();
     }
@@ -681,7 +678,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"too_many_vertices.toml", 7, "object[0].mesh.primitive",
                 "has 65538 vertices; the renderer's 16-bit indices allow at most 65535"},
         BadFile{"too_many_triangles.toml", 8, "object[0].mesh.primitive", "has 65536 triangles"},
-        BadFile{"teapot.toml", 7, "object[0].mesh.primitive", "teapot: not available"},
+        BadFile{"teapot_missing_patches.toml", 7, "object[0].mesh.patches",
+                "bad/no_such_teapot.iv: no such file (Newell's patches come with Debian's package inventor-data"},
         BadFile{"no_such_scene.toml", 0, "file", "no such file"}),
     [](const ::testing::TestParamInfo<BadFile>& p) { return test_name(p.param.file); });
 
@@ -759,6 +757,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadValue{"TorusMinorNotBelowMajor",
                  "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"torus\", major = 1, minor = 1 }\n", 3,
                  "object[1].mesh.minor", "must be less than major"},
+        BadValue{"TeapotOneSegment", "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"teapot\", segments = 1 }\n",
+                 3, "object[1].mesh.segments", "must be in [2, 32], got 1"},
+        BadValue{"Teapot33Segments", "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"teapot\", segments = 33 }\n",
+                 3, "object[1].mesh.segments", "must be in [2, 32], got 33"},
+        BadValue{"TeapotEmptyPatches",
+                 "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"teapot\", patches = \"\" }\n", 3,
+                 "object[1].mesh.patches", "must name a patch file"},
+        BadValue{"TeapotWithMeshNormals",
+                 "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"teapot\" }\nnormals = \"mesh\"\n", 4,
+                 "object[1].normals", "the teapot primitive has no normals"},
         BadValue{"PlaneZeroSegments",
                  "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"plane\", segments_x = 0 }\n", 3,
                  "object[1].mesh.segments_x", "must be in [1, 65535]"},
@@ -791,6 +799,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "object[1].normals", "unknown value \"smooth\""},
         BadValue{"UnknownPrimitive", "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"cone\" }\n", 3,
                  "object[1].mesh.primitive", "unknown value \"cone\""},
+        BadValue{"SphereKeyOnTeapot", "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"teapot\", slices = 8 }\n",
+                 3, "object[1].mesh.slices", "does not apply to a teapot primitive"},
         BadValue{"KeyOfAnotherPrimitive", "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"cube\", radius = 2 }\n",
                  3, "object[1].mesh.radius", "does not apply to a cube primitive"},
         BadValue{"ObjAndPrimitive", "[[object]]\nmaterial = \"m\"\nmesh = { primitive = \"cube\", obj = \"x.obj\" }\n",
@@ -847,5 +857,443 @@ TEST(SceneFile, ObjOverTheVertexLimitIsRejected) {
 }
 
 TEST(SceneFile, ADirectoryIsNotASceneFile) { expect_scene_error(data("scenes"), 0, "file", "is a directory"); }
+
+// ---------------------------------------------------------------------------------------------------------
+// The teapot: Newell's patches from Debian's inventor-data (installed by .ci/install-deps), and patch files
+// of our own written here in binary Open Inventor 2.1.
+
+// Writes the subset of binary Open Inventor 2.1 that sim/scene/inventor.cpp reads (big-endian, 4-byte aligned).
+class InventorWriter {
+public:
+    std::string bytes = "#Inventor V2.1 binary  \n";
+
+    InventorWriter& u32(std::uint32_t v) {
+        for (int shift = 24; shift >= 0; shift -= 8) bytes += static_cast<char>((v >> shift) & 0xFF);
+        return *this;
+    }
+    InventorWriter& f32(double v) { return u32(std::bit_cast<std::uint32_t>(static_cast<float>(v))); }
+    InventorWriter& str(const std::string& s) {
+        u32(static_cast<std::uint32_t>(s.size()));
+        bytes += s;
+        bytes.append((4 - s.size() % 4) % 4, '\0');
+        return *this;
+    }
+    InventorWriter& separator(std::uint32_t children) { return str("Separator").u32(2).u32(0).u32(children); }
+    InventorWriter& info(const std::string& text) { return str("Info").u32(0).u32(1).str("string").str(text).u32(0); }
+    InventorWriter& coordinates(const std::vector<Real3>& points) {
+        str("Coordinate3").u32(0).u32(1).str("point").u32(static_cast<std::uint32_t>(points.size()));
+        for (const Real3& p : points) f32(p[0]).f32(p[1]).f32(p[2]);
+        return u32(0);
+    }
+    InventorWriter& nurbs(std::uint32_t nu, std::uint32_t nv, const std::vector<double>& uknots,
+                          const std::vector<double>& vknots) {
+        str("NurbsSurface").u32(0).u32(4);
+        str("numUControlPoints").u32(nu).u32(0);
+        str("numVControlPoints").u32(nv).u32(0);
+        str("uKnotVector").u32(static_cast<std::uint32_t>(uknots.size()));
+        for (const double k : uknots) f32(k);
+        u32(0).str("vKnotVector").u32(static_cast<std::uint32_t>(vknots.size()));
+        for (const double k : vknots) f32(k);
+        return u32(0);
+    }
+    // A Bézier patch as the teapot's file stores one: a Separator holding its points and its surface.
+    InventorWriter& patch(const std::vector<Real3>& points) {
+        return separator(2).coordinates(points).nurbs(4, 4, bezier_knots, bezier_knots);
+    }
+    std::string write(const std::string& name) const { return write_file(name, bytes); }
+
+    static inline const std::vector<double> bezier_knots = {0, 0, 0, 0, 1, 1, 1, 1};
+};
+
+// The six faces of a cube of half-side h about `centre` as flat bicubic patches, each front side (∂P/∂u ×
+// ∂P/∂v, u varying fastest in the file) outward.
+std::vector<std::vector<Real3>> cube_patches(const Real3& centre, double h) {
+    struct Face {
+        Real3 n, u, v;  // u × v = n
+    };
+    const Face faces[6] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+                           {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+                           {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
+    std::vector<std::vector<Real3>> out;
+    for (const Face& f : faces) {
+        std::vector<Real3> p;
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i) {
+                const double a = h * (2.0 * i / 3 - 1), b = h * (2.0 * j / 3 - 1);
+                Real3 q{};
+                for (std::size_t k = 0; k < 3; ++k) q[k] = centre[k] + h * f.n[k] + a * f.u[k] + b * f.v[k];
+                p.push_back(q);
+            }
+        out.push_back(p);
+    }
+    return out;
+}
+
+std::string cube_patch_file(const std::string& name) {
+    InventorWriter w;
+    w.separator(7).info("a cube of six flat patches, for the tests");
+    for (const auto& p : cube_patches({10, 11, 12}, 1.5)) w.patch(p);
+    return w.write(name);
+}
+
+// Connected components of a mesh (triangles sharing a vertex), as a component index per triangle.
+std::vector<int> components(const MeshData& m, int& count) {
+    std::vector<std::uint32_t> parent(m.positions.size());
+    for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    auto root = [&](std::uint32_t i) {
+        while (parent[i] != i) i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (const auto& t : m.triangles) {
+        parent[root(t[1])] = root(t[0]);
+        parent[root(t[2])] = root(t[0]);
+    }
+    std::map<std::uint32_t, int> ids;
+    std::vector<int> out;
+    for (const auto& t : m.triangles)
+        out.push_back(ids.emplace(root(t[0]), static_cast<int>(ids.size())).first->second);
+    count = static_cast<int>(ids.size());
+    return out;
+}
+
+struct EdgeCensus {
+    int repeated = 0;                   // directed edges used by more than one triangle
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;  // directed edges without their reverse
+};
+
+EdgeCensus edge_census(const MeshData& m) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+    for (const auto& t : m.triangles)
+        for (std::size_t k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
+    EdgeCensus c;
+    for (const auto& [e, n] : edges) {
+        if (n > 1) ++c.repeated;
+        if (!edges.contains({e.second, e.first})) c.boundary.push_back(e);
+    }
+    return c;
+}
+
+// The boundary as closed loops: the number of loops, or -1 if a boundary vertex does not have exactly one
+// boundary edge in and one out.
+int boundary_loops(const std::vector<std::pair<std::uint32_t, std::uint32_t>>& boundary) {
+    std::map<std::uint32_t, std::uint32_t> next;
+    std::map<std::uint32_t, int> in;
+    for (const auto& [a, b] : boundary) {
+        if (!next.emplace(a, b).second) return -1;
+        if (++in[b] > 1) return -1;
+    }
+    int loops = 0;
+    std::set<std::uint32_t> seen;
+    for (const auto& [start, unused] : next) {
+        if (seen.contains(start)) continue;
+        ++loops;
+        for (std::uint32_t v = start; seen.insert(v).second;) {
+            const auto it = next.find(v);
+            if (it == next.end()) return -1;
+            v = it->second;
+        }
+    }
+    return loops;
+}
+
+TEST(Teapot, CountsFollowTheFormula) {
+    // Debian's 32 patches at s segments: 32·(s+1)² grid points welded along the seams to 32·s² + 4·s + 2
+    // vertices (the lower end of the handle touches the body at a point that stays two vertices), and 64·s²
+    // triangles less the 8·s around the two points where patch edges collapse (knob top, bottom centre).
+    for (const int s : {2, 3, 8, 13, 32}) {
+        SCOPED_TRACE(s);
+        const MeshData m = teapot(s);
+        EXPECT_EQ(m.positions.size(), static_cast<std::size_t>(32 * s * s + 4 * s + 2));
+        EXPECT_EQ(m.triangles.size(), static_cast<std::size_t>(64 * s * s - 8 * s));
+        EXPECT_TRUE(m.normals.empty());
+    }
+    const MeshData m = teapot();
+    EXPECT_EQ(m.positions.size(), 2082u);
+    EXPECT_EQ(m.triangles.size(), 4032u);
+}
+
+TEST(Teapot, HasNoDegenerateTriangles) {
+    for (const int s : {2, 8, 32}) {
+        SCOPED_TRACE(s);
+        const MeshData m = teapot(s);
+        expect_well_formed(m);
+        double smallest = 1e9;
+        for (const auto& t : m.triangles) smallest = std::min(smallest, length(face_normal(m, t)) / 2);
+        std::printf("teapot, %d segments: smallest triangle area %.3g (the teapot is 2 wide)\n", s, smallest);
+        EXPECT_GT(smallest, 1e-7);
+    }
+}
+
+TEST(Teapot, IsOrientedConsistentlyAndClosedWhereNewellsIs) {
+    for (const int s : {2, 8}) {
+        SCOPED_TRACE(s);
+        const MeshData m = teapot(s);
+        // Every edge inside a part is shared by two triangles in opposite directions: the seams are welded.
+        const EdgeCensus c = edge_census(m);
+        EXPECT_EQ(c.repeated, 0);
+        // Open edges only where Newell's surface has them: the rim's inner lip, the lid's edge and both ends of
+        // the handle and of the spout, one loop of 4 patch edges each. The bottom closes the body.
+        EXPECT_EQ(c.boundary.size(), static_cast<std::size_t>(16 * s))
+            << "rim lip and lid edge 4·s each, the two ends of the handle and of the spout 2·s each";
+        EXPECT_EQ(boundary_loops(c.boundary), 6);
+        int parts = 0;
+        components(m, parts);
+        EXPECT_EQ(parts, 4) << "body with rim and bottom, lid, handle, spout";
+    }
+}
+
+TEST(Teapot, EveryPartFacesOutward) {
+    const MeshData m = teapot(8);
+    int parts = 0;
+    const std::vector<int> part = components(m, parts);
+    ASSERT_EQ(parts, 4);
+    // Each part is consistently oriented (IsOrientedConsistentlyAndClosedWhereNewellsIs), so one sign tells
+    // its orientation: that of the volume it encloses, seen from its own centre, which is positive when its
+    // triangles are counter-clockwise from outside (the open ends of the handle and spout are small).
+    std::vector<Real3> centre(4, Real3{0, 0, 0});
+    std::vector<double> weight(4, 0), volume(4, 0);
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+        const Real3 c = centroid(m, m.triangles[i]);
+        for (std::size_t k = 0; k < 3; ++k) centre[static_cast<std::size_t>(part[i])][k] += c[k];
+        weight[static_cast<std::size_t>(part[i])] += 1;
+    }
+    for (std::size_t p = 0; p < 4; ++p)
+        for (std::size_t k = 0; k < 3; ++k) centre[p][k] /= weight[p];
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+        const auto& t = m.triangles[i];
+        const Real3& o = centre[static_cast<std::size_t>(part[i])];
+        volume[static_cast<std::size_t>(part[i])] +=
+            dot(sub(m.positions[t[0]], o), cross(sub(m.positions[t[1]], o), sub(m.positions[t[2]], o))) / 6;
+    }
+    for (std::size_t p = 0; p < 4; ++p) {
+        std::printf("teapot part %zu: %4.0f triangles, centre (%.2f, %.2f, %.2f), volume %.4f\n", p, weight[p],
+                    centre[p][0], centre[p][1], centre[p][2], volume[p]);
+        EXPECT_GT(volume[p], 0) << "part " << p;
+    }
+    EXPECT_GT(signed_volume(m), 0);
+}
+
+TEST(Teapot, StandsYUpInTheUnitBox) {
+    const MeshData m = teapot(16);
+    Real3 lo{1e9, 1e9, 1e9}, hi{-1e9, -1e9, -1e9};
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], m.positions[i][k]);
+            hi[k] = std::max(hi[k], m.positions[i][k]);
+        }
+        if (m.positions[i][1] > m.positions[top][1]) top = i;
+    }
+    std::printf("teapot bounds: x [%.4f, %.4f], y [%.4f, %.4f], z [%.4f, %.4f]\n", lo[0], hi[0], lo[1], hi[1], lo[2],
+                hi[2]);
+    for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_GE(lo[k], -1 - 1e-12);
+        EXPECT_LE(hi[k], 1 + 1e-12);
+    }
+    // Longest from the handle (−x) to the spout (+x), which is nearly what the control points span.
+    EXPECT_GT(hi[0] - lo[0], 1.95);
+    EXPECT_LT(hi[1] - lo[1], hi[0] - lo[0]);
+    // Symmetric about z = 0. Upright: the lowest point is the centre of the bottom (which bulges a little
+    // downward), the highest the top of the lid's knob, right above it on the body's axis.
+    EXPECT_NEAR(lo[2], -hi[2], 1e-6);
+    std::size_t bottom = 0;
+    for (std::size_t i = 0; i < m.positions.size(); ++i)
+        if (m.positions[i][1] < m.positions[bottom][1]) bottom = i;
+    EXPECT_NEAR(m.positions[top][0], m.positions[bottom][0], 1e-6);
+    EXPECT_NEAR(m.positions[top][2], 0, 1e-6);
+    EXPECT_NEAR(m.positions[bottom][2], 0, 1e-6);
+    // The spout's tip is the rightmost point (+x), high up.
+    std::size_t spout = 0;
+    for (std::size_t i = 0; i < m.positions.size(); ++i)
+        if (m.positions[i][0] > m.positions[spout][0]) spout = i;
+    EXPECT_GT(m.positions[spout][1], 0.2);
+}
+
+TEST(Teapot, RejectsFewerThanTwoSegments) {
+    EXPECT_THROW(teapot(1), std::invalid_argument);
+    EXPECT_THROW(teapot(0), std::invalid_argument);
+    EXPECT_THROW(teapot(-4), std::invalid_argument);
+}
+
+TEST(Teapot, AMissingPatchFileIsNamedWithTheDebianPackage) {
+    const std::string path = (scratch() / "no_such_teapot.iv").string();
+    try {
+        teapot(8, path);
+        ADD_FAILURE() << "teapot() returned";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  "teapot: " + path +
+                      ": no such file (Newell's patches come with Debian's package inventor-data, as "
+                      "/usr/share/inventor/data/models/household/teapot.iv: apt-get install inventor-data)");
+    }
+}
+
+TEST(Teapot, PatchesOfOurOwnAreWeldedIntoAClosedOutwardMesh) {
+    // Six flat patches of a cube off the origin: welded along the cube's edges, placed in [-1, 1]³.
+    const std::string path = cube_patch_file("patches/cube.iv");
+    for (const int s : {2, 5}) {
+        SCOPED_TRACE(s);
+        const MeshData m = teapot(s, path);
+        EXPECT_EQ(m.positions.size(), static_cast<std::size_t>(6 * s * s + 2));
+        EXPECT_EQ(m.triangles.size(), static_cast<std::size_t>(12 * s * s));
+        expect_well_formed(m);
+        expect_closed(m);
+        EXPECT_NEAR(signed_volume(m), 8, 1e-9);
+        for (const Real3& p : m.positions)
+            EXPECT_NEAR(std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])}), 1, 1e-9);
+    }
+}
+
+TEST(Teapot, ACollapsedPatchEdgeLosesItsDegenerateTriangles) {
+    // One patch whose first row (v = 0) is a single point, like the teapot's knob top: each of its s quads
+    // there keeps one triangle.
+    std::vector<Real3> p;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) p.push_back(j == 0 ? Real3{0, 0, 0} : Real3{i - 1.5, 0.5 * j, 1.0 * j});
+    InventorWriter w;
+    w.patch(p);
+    const MeshData m = teapot(6, w.write("patches/apex.iv"));
+    EXPECT_EQ(m.positions.size(), 7u * 7u - 6u);
+    EXPECT_EQ(m.triangles.size(), 2u * 36u - 6u);
+    expect_well_formed(m);
+}
+
+struct BadPatches {
+    const char* name;
+    std::string bytes;
+    long long offset;  // where the message says the problem is; -1: no offset (a problem with the file as a whole)
+    const char* text;
+};
+
+void PrintTo(const BadPatches& b, std::ostream* os) { *os << b.name; }
+
+std::vector<BadPatches> bad_patch_files() {
+    const std::vector<Real3> points = cube_patches({0, 0, 0}, 1)[0];
+    const std::vector<double>& bezier = InventorWriter::bezier_knots;
+    auto size = [](const InventorWriter& w) { return static_cast<long long>(w.bytes.size()); };
+    std::vector<BadPatches> out;
+    out.push_back(
+        {"Ascii", "#Inventor V2.1 ascii\n\nSeparator { }\n", 0, "only the binary format of Open Inventor 2.1"});
+    out.push_back({"NotInventor", "solid teapot\nendsolid\n", 0, "not an Open Inventor 2.1 binary file"});
+    out.push_back({"NoNewline", "#Inventor V2.1 binary", 21, "the header line has no end"});
+    {
+        InventorWriter w;
+        w.separator(1).info("nothing");
+        out.push_back({"NoPatches", w.bytes, size(w), "the file has no NurbsSurface"});
+    }
+    out.push_back({"UnknownNode", InventorWriter().str("Material").u32(0).u32(0).bytes, 24,
+                   "node type 'Material' is not read"});
+    {
+        InventorWriter w;
+        w.str("Coordinate3").u32(0).u32(1);
+        const long long at = size(w);
+        out.push_back({"UnknownField", w.str("vector").bytes, at, "field 'vector' of node Coordinate3 is not read"});
+    }
+    out.push_back({"InfoAsGroup", InventorWriter().str("Info").u32(2).u32(0).u32(0).bytes, 32,
+                   "node Info is marked as a group"});
+    {
+        InventorWriter w;
+        w.str("Info").u32(0).u32(1).str("string").str("x");
+        const long long at = size(w);
+        out.push_back({"FieldFlags", w.u32(1).bytes, at, "Info.string has field flags set"});
+    }
+    {
+        InventorWriter w;
+        w.separator(2).str("Coordinate3").u32(0).u32(1).str("point");
+        const long long at = size(w);
+        w.u32(16);
+        for (int i = 0; i < 8; ++i) w.f32(0.5);  // 16 points promised, 2⅔ given
+        out.push_back({"TruncatedPoints", w.bytes, at, "Coordinate3.point claims 16 values, more than the rest"});
+    }
+    {
+        InventorWriter w;
+        w.separator(2).coordinates(points).nurbs(4, 4, bezier, bezier);
+        out.push_back({"TruncatedFlags", w.bytes.substr(0, w.bytes.size() - 2), size(w) - 4,
+                       "the file ends inside the flags of NurbsSurface.vKnotVector"});
+    }
+    {
+        std::vector<Real3> nan = points;
+        nan[3][1] = std::numeric_limits<double>::quiet_NaN();
+        InventorWriter prefix;
+        prefix.str("Coordinate3").u32(0).u32(1).str("point").u32(16);
+        const long long at = size(prefix) + 3 * 12 + 4;  // the y of point 3
+        out.push_back({"NotANumber", InventorWriter().coordinates(nan).bytes,
+                       at, "Coordinate3.point[3] is not a finite number"});
+    }
+    {
+        InventorWriter w;
+        w.coordinates(points);
+        const long long at = size(w);
+        out.push_back({"FiveByFour", InventorWriter(w).nurbs(5, 4, {0, 0, 0, 0, 0.5, 1, 1, 1, 1}, bezier).bytes, at,
+                       "NurbsSurface #1 has 5 × 4 control points"});
+        out.push_back({"TwoSpans", InventorWriter(w).nurbs(4, 4, {0, 0, 0, 0.5, 1, 1, 1, 1}, bezier).bytes, at,
+                       "NurbsSurface #1: uKnotVector is not a single Bézier span"});
+        out.push_back({"EmptySpan", InventorWriter(w).nurbs(4, 4, bezier, {1, 1, 1, 1, 1, 1, 1, 1}).bytes, at,
+                       "vKnotVector is not a single Bézier span"});
+    }
+    {
+        InventorWriter w;
+        w.coordinates(std::vector<Real3>(points.begin(), points.begin() + 9));
+        const long long at = size(w);
+        out.push_back({"TooFewPoints", w.nurbs(4, 4, bezier, bezier).bytes, at,
+                       "needs 16 control points, but the current Coordinate3 has 9"});
+    }
+    {
+        // Coordinates set inside a Separator are gone after it.
+        InventorWriter w;
+        w.separator(2).separator(1).coordinates(points);
+        const long long at = size(w);
+        out.push_back({"CoordinatesOutOfScope", w.nurbs(4, 4, bezier, bezier).bytes, at,
+                       "needs 16 control points, but the current Coordinate3 has 0"});
+    }
+    {
+        InventorWriter w;
+        w.str("Coordinate3").u32(0).u32(1).str("point");
+        const long long at = size(w);
+        out.push_back({"HugeCount", w.u32(0x40000000).bytes, at, "claims 1073741824 values"});
+    }
+    return out;
+}
+
+class BadPatchFile : public ::testing::TestWithParam<BadPatches> {};
+
+TEST_P(BadPatchFile, IsRejectedWithTheFileAndWhere) {
+    const BadPatches& b = GetParam();
+    const std::string path = write_file(std::string("patches/bad_") + b.name + ".iv", b.bytes);
+    try {
+        teapot(4, path);
+        ADD_FAILURE() << "read without error";
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        const std::string where = "teapot: " + path + ": byte " + std::to_string(b.offset) + ": ";
+        EXPECT_EQ(what.rfind(where, 0), 0u) << what << "\n  should start with: " << where;
+        EXPECT_NE(what.find(b.text), std::string::npos) << what << "\n  should contain: " << b.text;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Errors, BadPatchFile, ::testing::ValuesIn(bad_patch_files()),
+                         [](const ::testing::TestParamInfo<BadPatches>& p) { return std::string(p.param.name); });
+
+TEST(Teapot, SceneFilesNameTheirOwnPatchFile) {
+    // patches = "..." is relative to the scene file; its problems are reported at that key.
+    cube_patch_file("teapot_scene/cube.iv");
+    const std::string object = kBase.substr(0, kBase.find("mesh"));  // kBase up to its mesh
+    const std::string ok = write_file(
+        "teapot_scene/ok.toml", object + "mesh = { primitive = \"teapot\", segments = 3, patches = \"cube.iv\" }\n");
+    const Scene scene = load_scene(ok);
+    ASSERT_EQ(scene.objects.size(), 1u);
+    EXPECT_EQ(scene.objects[0].mesh.positions.size(), 6u * 9u + 2u);
+    EXPECT_EQ(scene.objects[0].mesh.triangles.size(), 12u * 9u);
+
+    write_file("teapot_scene/bad.iv", InventorWriter().str("Material").u32(0).u32(0).bytes);
+    const std::string bad =
+        write_file("teapot_scene/bad.toml", object + "mesh = { primitive = \"teapot\", patches = \"bad.iv\" }\n");
+    expect_scene_error(bad, 5, "object[0].mesh.patches",
+                       "teapot: " + (scratch() / "teapot_scene" / "bad.iv").string() +
+                           ": byte 24: node type 'Material' is not read");
+    // The default: Debian's file.
+    const std::string debian = write_file("teapot_scene/debian.toml", object + "mesh = { primitive = \"teapot\" }\n");
+    EXPECT_EQ(load_scene(debian).objects[0].mesh.triangles.size(), 4032u);
+}
 
 }  // namespace

@@ -23,6 +23,8 @@ set_source_files_properties(common/support.cpp PROPERTIES COMPILE_OPTIONS "-fno-
 function(glint_board_cpus board out)
   if(board STREQUAL "lm3s6965evb")
     set(cpus cortex-m3)
+  elseif(board STREQUAL "mps2-an385")
+    set(cpus cortex-m3 cortex-m0plus)  # a Cortex-M3; QEMU's M3 runs ARMv6-M code too: the M0 instruction count
   elseif(board STREQUAL "microbit")
     set(cpus cortex-m0 cortex-m0plus)  # an nRF51's Cortex-M0; M0+ code is the same ARMv6-M instruction set
   else()

@@ -1,6 +1,7 @@
 // The scene drawn by glint's fixed-point core, exactly as firmware would draw it.
 #include <cstring>
 
+#include "glint/checksum.hpp"
 #include "glint/pixel_format.hpp"
 #include "glint/render.hpp"
 #include "glint_sim/quantize.hpp"
@@ -24,18 +25,31 @@ struct Capture {
     }
 };
 
-// One pixel in the scene's pixel format, expanded back to 8-bit RGB (what the panel would show).
-void to_display(PixelFormat f, Rgb<u1_15> c, std::uint8_t* rgb) {
-    std::uint8_t stored[3];
-    Rgb<u1_15> shown = c;
-    if (f == PixelFormat::rgb565) {
-        Rgb565::store(stored, c);
-        shown = Rgb565::load(stored);
-    } else if (f == PixelFormat::grey8) {
-        Grey8::store(stored, c);
-        shown = Grey8::load(stored);
+// Calls fn with the core's pixel format type of f (a value of it: the formats are empty structs).
+template <typename Fn>
+void with_format(PixelFormat f, Fn&& fn) {
+    switch (f) {
+    case PixelFormat::rgb565: fn(Rgb565{}); return;
+    case PixelFormat::grey8: fn(Grey8{}); return;
+    case PixelFormat::grey4: fn(Grey4{}); return;
+    case PixelFormat::rgb888: fn(Rgb888{}); return;
     }
-    Rgb888::store(rgb, shown);
+}
+
+// One pixel in the scene's pixel format: the bytes firmware stores (`stored`, the format's bytes), and
+// those expanded back to 8-bit RGB (what the panel would show).
+void to_display(PixelFormat f, Rgb<u1_15> c, std::uint8_t* stored, std::uint8_t* rgb) {
+    with_format(f, [&](auto format) {
+        using Format = decltype(format);
+        Format::store(stored, c);
+        Rgb888::store(rgb, f == PixelFormat::rgb888 ? c : Format::load(stored));
+    });
+}
+
+int bytes_per_pixel(PixelFormat f) {
+    int n = 0;
+    with_format(f, [&](auto format) { n = decltype(format)::bytes; });
+    return n;
 }
 
 }  // namespace detail
@@ -54,14 +68,20 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
 
     Image img = blank_image(scene);
     const Rgb<u1_15> bg = ps.background;
+    const auto bytes = static_cast<std::size_t>(detail::bytes_per_pixel(scene.format));
+    img.stored.resize(n * bytes);
     for (std::size_t i = 0; i < n; ++i) {
         const Rgb<u1_15> c = detail::Capture::load(&capture[i * 6]);
         const bool drawn = c.r.raw != 0xFFFF;
         img.covered[i] = drawn ? 1 : 0;
         Rgb888::store(&img.shade[i * 3], drawn ? c : bg);
-        detail::to_display(scene.format, drawn ? c : bg, &img.pixels[i * 3]);
+        detail::to_display(scene.format, drawn ? c : bg, &img.stored[i * bytes], &img.pixels[i * 3]);
     }
     return img;
+}
+
+std::uint32_t checksum(const Image& fixed) {
+    return fnv1a(fixed.stored.data(), static_cast<std::uint32_t>(fixed.stored.size()));
 }
 
 }  // namespace glint::sim

@@ -100,7 +100,7 @@ Image heat_map(const Image& a, const Image& b, int full_scale) {
 
 void write_png(const std::string& path, const Image& image, bool use_shade) {
     const std::vector<std::uint8_t>& rgb = use_shade ? image.shade : image.pixels;
-    const bool grey = image.format == PixelFormat::grey8 && !use_shade;
+    const bool grey = (image.format == PixelFormat::grey8 || image.format == PixelFormat::grey4) && !use_shade;
     std::vector<std::uint8_t> data;
     if (grey) {
         data.resize(rgb.size() / 3);

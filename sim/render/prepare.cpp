@@ -231,13 +231,20 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
             }
         o.model_view.t = vec<q16_16>(scene, mv_t, name + " position in view space");
         o.mv_translate = {real(o.model_view.t.x), real(o.model_view.t.y), real(o.model_view.t.z)};
-        M3 nm = inverse_transpose(o.mv_linear);
+        // Normals transform by the inverse transpose, from the exact model-view; only directions matter, so it
+        // is scaled to fit q2_30. A rotation with a uniform scale becomes the rotation itself (divided by
+        // cbrt |det|): unit normals stay unit to 2^-30 and the renderer need not normalise them again.
+        M3 nm = inverse_transpose(mv);
         double big = 0;
         for (const auto& row : nm)
             for (double x : row) big = std::max(big, std::fabs(x));
-        if (big == 0) fail(scene, name + " transform (singular)");
+        if (big == 0 || !std::isfinite(big)) fail(scene, name + " transform (singular)");
+        const double det = nm[0][0] * (nm[1][1] * nm[2][2] - nm[1][2] * nm[2][1]) - nm[0][1] * (nm[1][0] * nm[2][2] - nm[1][2] * nm[2][0]) +
+                           nm[0][2] * (nm[1][0] * nm[2][1] - nm[1][1] * nm[2][0]);
+        const double uniform = std::cbrt(std::fabs(det));
+        const double divisor = uniform > 0 && big / uniform < 1.5 ? uniform : big;
         for (std::size_t i = 0; i < 3; ++i)
-            for (std::size_t j = 0; j < 3; ++j) o.normal_matrix.m[i][j] = fit<q2_30>(scene, nm[i][j] / big, name + " normal matrix");
+            for (std::size_t j = 0; j < 3; ++j) o.normal_matrix.m[i][j] = fit<q2_30>(scene, nm[i][j] / divisor, name + " normal matrix");
 
         const MaterialDesc& md = scene.materials.at(desc.material);
         o.material.ka = rgb15(scene, md.ka, "material '" + md.name + "'.ka");

@@ -170,8 +170,12 @@ Image render_reference(const Scene& scene, const RenderOptions& options) {
                     colour[i] = flat;
                     return;
                 }
-                const double l1 = static_cast<double>(fr.n1) / static_cast<double>(fr.area);
-                const double l2 = static_cast<double>(fr.n2) / static_cast<double>(fr.area);
+                // The exact screen-space weights at the pixel centre (integers below 2^53: exact in double).
+                const double px = 16.0 * fr.x + 8 - sv[0].x, py = 16.0 * fr.y + 8 - sv[0].y;
+                const double dx10 = double(sv[1].x) - sv[0].x, dy10 = double(sv[1].y) - sv[0].y;
+                const double dx20 = double(sv[2].x) - sv[0].x, dy20 = double(sv[2].y) - sv[0].y;
+                const double area = dx10 * dy20 - dx20 * dy10;
+                const double l1 = (px * dy20 - dx20 * py) / area, l2 = (dx10 * py - px * dy10) / area;
                 double l[3] = {1 - l1 - l2, l1, l2};
                 if (correct) {
                     const double s = l[0] / c[0].w + l[1] / c[1].w + l[2] / c[2].w;
@@ -194,8 +198,9 @@ Image render_reference(const Scene& scene, const RenderOptions& options) {
             shown[0] = q(c[0], 31) / 31;
             shown[1] = q(c[1], 63) / 63;
             shown[2] = q(c[2], 31) / 31;
-        } else if (scene.format == PixelFormat::grey8) {
-            const double y = q((77 * std::clamp(c[0], 0.0, 1.0) + 150 * std::clamp(c[1], 0.0, 1.0) + 29 * std::clamp(c[2], 0.0, 1.0)) / 256, 255) / 255;
+        } else if (scene.format == PixelFormat::grey8 || scene.format == PixelFormat::grey4) {
+            const double levels = scene.format == PixelFormat::grey8 ? 255 : 15;
+            const double y = q((77 * std::clamp(c[0], 0.0, 1.0) + 150 * std::clamp(c[1], 0.0, 1.0) + 29 * std::clamp(c[2], 0.0, 1.0)) / 256, levels) / levels;
             shown[0] = shown[1] = shown[2] = y;
         }
         for (std::size_t k = 0; k < 3; ++k) img.pixels[3 * i + k] = static_cast<std::uint8_t>(q(shown[k], 255));

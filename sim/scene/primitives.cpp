@@ -1,4 +1,5 @@
-// sim/scene/primitives.cpp — the built-in meshes: UV sphere, cube, torus, plane (and the teapot, see below).
+// sim/scene/primitives.cpp — the built-in meshes made by formula: UV sphere, cube, torus, plane (the teapot,
+// made from patch data, is in teapot.cpp).
 //
 // Every triangle is counter-clockwise seen from outside (from +y for the plane). Positions are computed in
 // double precision from exact turn fractions: angles are reduced to the first half-quadrant with integer
@@ -204,10 +205,5 @@ MeshData plane(double width, double depth, int segments_x, int segments_z) {
     }
     return m;
 }
-
-// The Utah teapot needs Newell's 1975 Bézier patch data (public domain). This checkout does not carry a copy
-// whose provenance could be stated and checked, and the data must not be invented or approximated, so the
-// primitive is not available: it always throws.
-MeshData teapot(int /*subdivisions*/) { throw std::runtime_error("teapot: not available"); }
 
 }  // namespace glint::sim

@@ -323,7 +323,7 @@ void Reader::image(const Where& w, Scene& s) const {
     if (const toml::node* n = w.get("format"))
         s.format = choice<PixelFormat>(
             *n, w.field("format"),
-            {{"rgb888", PixelFormat::rgb888}, {"rgb565", PixelFormat::rgb565}, {"grey8", PixelFormat::grey8}});
+            {{"rgb888", PixelFormat::rgb888}, {"rgb565", PixelFormat::rgb565}, {"grey8", PixelFormat::grey8}, {"grey4", PixelFormat::grey4}});
     channels(opt_vec3(w, "background", s.background), w, "background", s.background, 0, 1);
 }
 
@@ -518,7 +518,7 @@ MeshData Reader::mesh(const Where& w, bool mesh_normals, const toml::node* norma
     // Keys of some kind of mesh, for "does not apply" rather than "unknown key".
     const Keys mesh_keys = {"obj",   "slices",     "stacks",         "radius",         "size",
                             "major", "minor",      "major_segments", "minor_segments", "width",
-                            "depth", "segments_x", "segments_z",     "subdivisions"};
+                            "depth", "segments_x", "segments_z",     "segments",       "patches"};
     if (obj != nullptr) {
         keys(w, {"obj"}, "an OBJ mesh", mesh_keys, "applies to primitives only, not to an OBJ mesh");
         const std::string field = w.field("obj");
@@ -607,11 +607,23 @@ MeshData Reader::mesh(const Where& w, bool mesh_normals, const toml::node* norma
             break;
         }
         case Kind::teapot: {
-            keys(w, {"primitive", "subdivisions"}, "a teapot mesh", mesh_keys, why);
-            const long long sub = int_param(w, "subdivisions", 8, 1, 64);
+            keys(w, {"primitive", "segments", "patches"}, "a teapot mesh", mesh_keys, why);
+            // 32 segments give Debian's teapot 65280 triangles, the most below the renderer's 16-bit limit.
+            const long long segments = int_param(w, "segments", 8, 2, 32);
+            std::string patches = teapot_patches_path;
+            const toml::node* file = w.get("patches");
+            if (file != nullptr) {
+                const std::string rel = string(*file, w.field("patches"));
+                if (rel.empty()) fail(*file, w.field("patches"), "must name a patch file");
+                fs::path p(rel);
+                if (p.is_relative()) p = dir_ / p;
+                patches = p.lexically_normal().string();
+            }
             try {
-                mesh = teapot(static_cast<int>(sub));
+                mesh = teapot(static_cast<int>(segments), patches);
             } catch (const std::exception& e) {
+                // A problem with the file belongs to the key that named it, if one did.
+                if (file != nullptr) fail(*file, w.field("patches"), e.what());
                 fail(*prim, pfield, e.what());
             }
             break;

@@ -22,8 +22,14 @@ namespace {
 
 const std::map<std::string, glint::sim::Shading>& shading_names();
 
+// What `render` writes besides the PNG: the firmware's view of the frame.
+struct FrameOutputs {
+    bool checksum = false;  // print glint/checksum.hpp's FNV-1a of the stored frame
+    std::string raw;        // write the stored frame: the format's bytes per pixel, row-major, no header
+};
+
 int run_render(const std::string& scene_path, const std::string& out, bool reference, bool compare_flag, const std::string& diff,
-               const std::string& shading, int frame) {
+               const std::string& shading, int frame, const FrameOutputs& frame_out) {
     using namespace glint::sim;
     const Scene scene = load_scene(scene_path);
     RenderOptions opt;
@@ -33,7 +39,7 @@ int run_render(const std::string& scene_path, const std::string& out, bool refer
     }
     // Render everything first: nothing is written unless every step succeeded.
     const bool need_ref = reference || compare_flag || !diff.empty();
-    const bool need_fixed = !reference || compare_flag || !diff.empty();
+    const bool need_fixed = !reference || compare_flag || !diff.empty() || frame_out.checksum || !frame_out.raw.empty();
     Image fixed, ref;
     if (need_fixed) fixed = render_fixed(scene, opt);
     if (need_ref) ref = render_reference(scene, opt);
@@ -43,6 +49,16 @@ int run_render(const std::string& scene_path, const std::string& out, bool refer
     }
     if (!out.empty()) write_png(out, reference ? ref : fixed);
     if (!diff.empty()) write_png(diff, heat_map(fixed, ref), true);
+    if (!frame_out.raw.empty()) {
+        const std::string tmp = frame_out.raw + ".tmp";
+        {
+            std::ofstream file(tmp, std::ios::binary);
+            file.write(reinterpret_cast<const char*>(fixed.stored.data()), static_cast<std::streamsize>(fixed.stored.size()));
+            if (!file) throw std::runtime_error(frame_out.raw + ": cannot write");
+        }
+        std::filesystem::rename(tmp, frame_out.raw);
+    }
+    if (frame_out.checksum) std::printf("%s: frame %d: checksum 0x%08x\n", scene_path.c_str(), frame, checksum(fixed));
     return 0;
 }
 
@@ -164,6 +180,10 @@ int main(int argc, char** argv) {
     render->add_option("--diff", diff, "write a heat map of |fixed - reference| (white = 4 LSB or more, red = coverage differs)");
     render->add_option("--shading", shading, "override every object's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     render->add_option("--frame", frame, "turntable frame to render")->check(CLI::Range(0, 1000000));
+    FrameOutputs frame_out;
+    render->add_flag("--checksum", frame_out.checksum,
+                     "print the FNV-1a checksum of the frame as firmware stores it (glint/checksum.hpp), for comparison with a device");
+    render->add_option("--raw", frame_out.raw, "write the frame as firmware stores it: the format's bytes per pixel, row-major, no header");
 
     std::string manifest, gallery_out = "docs/gallery";
     CLI::App* gallery = app.add_subcommand("gallery", "render every entry of a gallery manifest with both renderers, and a Markdown page");
@@ -176,6 +196,8 @@ int main(int argc, char** argv) {
     bake->add_option("scene", bake_scene, "scene file (TOML)")->required();
     bake->add_option("-o,--output", bake_out, "header to write")->required();
     bake->add_option("--frames", bake_frames, "turntable frames to bake")->check(CLI::Range(1, 3600));
+    std::string bake_shading;
+    bake->add_option("--shading", bake_shading, "override every object's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     bake->add_option("--name", bake_name, "name of the C++ struct")->check([](const std::string& s) {
         bool ok = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
         for (char c : s) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
@@ -185,11 +207,11 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
     try {
         if (*render) {
-            if (out.empty() && !compare_flag && diff.empty()) {
-                std::fprintf(stderr, "glint-sim render: nothing to do: give -o FILE, --compare or --diff FILE\n");
+            if (out.empty() && !compare_flag && diff.empty() && !frame_out.checksum && frame_out.raw.empty()) {
+                std::fprintf(stderr, "glint-sim render: nothing to do: give -o FILE, --compare, --diff FILE, --checksum or --raw FILE\n");
                 return 2;
             }
-            return run_render(scene, out, reference, compare_flag, diff, shading, frame);
+            return run_render(scene, out, reference, compare_flag, diff, shading, frame, frame_out);
         }
         if (*gallery) return run_gallery(manifest, gallery_out);
         if (*bake) {
@@ -197,6 +219,7 @@ int main(int argc, char** argv) {
             opt.frames = bake_frames;
             opt.name = bake_name;
             opt.source = bake_scene;
+            if (!bake_shading.empty()) opt.shading = shading_names().at(bake_shading);
             const std::string text = glint::sim::bake_header(glint::sim::load_scene(bake_scene), opt);
             const std::string tmp = bake_out + ".tmp";
             {

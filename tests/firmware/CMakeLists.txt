@@ -22,15 +22,17 @@ add_custom_target(firmware_baked ALL DEPENDS ${baked_headers})
 find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
 # What the minimal scene (one directional light, flat, diffuse) must not contain.
 set(minimal_absent "_data::table_n" "glint::attenuation\\(" "glint::detail::spot_factor" "correct_perspective" "glint::reflect"
-    "glint::clip_triangle" "glint::half_vector" "glint::rasterize<3" "glint::rasterize<0, true")
+    "glint::clip_triangle" "glint::half_vector" "rasterize_in<3" "rasterize_in<0, true")
 # ... and what the full scene (Phong, Phong specular with n = 32 and 100, point and spot lights with a cos^12
 # falloff, attenuation) must contain: the same names, so the check above is not vacuous.
 set(full_present "_data::table_n32" "_data::table_n100" "_data::table_n12" "glint::attenuation\\(" "glint::detail::spot_factor"
-    "glint::reflect" "glint::rasterize<0, true")
+    "glint::reflect" "rasterize_in<0, true")
 
 # Asserted sizes of glint's code (.text): the full scene meets its 12 KB target; the minimal one does not
-# meet 2 KB yet, and is held to the best reached so far (README, issue 4).
-set(max_code_firmware_minimal 6144)
+# meet 2 KB yet, and is held to the best reached so far (README, issue 4). Raised from 6144 B to 7680 B
+# (session 2) by the rasterizer's 32-bit walk with edge-stepped attributes, which cut the Cortex-M3
+# instructions per frame by about 45 %; size is the price, stated in the README and the issue's note.
+set(max_code_firmware_minimal 7680)
 set(max_code_firmware_full 12288)
 foreach(cpu cortex-m0plus cortex-m3)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/${cpu})

@@ -4,9 +4,10 @@
 //   - ARM semihosting on ARMv6-M and ARMv7-M: `BKPT 0xAB` with the operation in r0 and its argument in r1.
 //     QEMU serves it with `-semihosting-config enable=on,target=native`; without a debugger or that flag the
 //     BKPT faults (QEMU locks up): call these only in images meant to run under one.
-//   - SYS_WRITE0 (0x04) prints a NUL-terminated string. SYS_EXIT_EXTENDED (0x20) ends the session with an
-//     exit code (QEMU's own exit status), so a test can assert on the firmware's verdict; plain SYS_EXIT can
-//     only say 0 or 1.
+//   - SYS_WRITE0 (0x04) prints a NUL-terminated string. SYS_READC (0x07) waits for one character from the
+//     host's console (QEMU: its stdin), a way for a script to pace the firmware. SYS_EXIT_EXTENDED (0x20) ends
+//     the session with an exit code (QEMU's own exit status), so a test can assert on the firmware's verdict;
+//     plain SYS_EXIT can only say 0 or 1.
 //   - Numbers are printed without libc: decimal (unsigned) and hexadecimal ("0x" and 8 digits), each built in
 //     a small buffer on the stack and written in one call.
 #pragma once
@@ -15,7 +16,7 @@
 
 namespace glint::board::semihosting {
 
-enum class Op : std::uint32_t { write0 = 0x04, exit = 0x18, exit_extended = 0x20 };
+enum class Op : std::uint32_t { write0 = 0x04, readc = 0x07, exit = 0x18, exit_extended = 0x20 };
 
 // ADP_Stopped_ApplicationExit: "the program ended normally"; the exit code travels beside it.
 inline constexpr std::uint32_t application_exit = 0x20026;
@@ -28,6 +29,9 @@ inline std::uint32_t call(Op op, const void* arg) {
 }
 
 inline void write(const char* text) { call(Op::write0, text); }
+
+// Blocks until the host sends a character; returns it.
+inline char read_char() { return static_cast<char>(call(Op::readc, nullptr)); }
 
 inline void write_unsigned(std::uint32_t v) {
     char buf[11];  // 4294967295 and the NUL

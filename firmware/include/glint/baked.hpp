@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "glint/features.hpp"
 #include "glint/render.hpp"
@@ -51,15 +52,34 @@ constexpr void render_baked(int frame, const RenderTarget<typename Scene::format
 }
 
 // Fills the frame with the scene's background and the depth buffer with "far".
+// Word by word where the frame allows (pixels of 1, 2 or 4 bytes, rows of whole words, a word-aligned
+// frame): a 240 x 240 RGB565 frame is 28,800 word stores.
 template <typename Scene>
 constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
-    std::uint8_t px[Scene::format::bytes] = {};
+    constexpr int bytes = Scene::format::bytes;
+    std::uint8_t px[static_cast<std::size_t>(bytes)] = {};
     Scene::format::store(px, Scene::background);
-    for (int y = 0; y < target.frame.height; ++y)
-        for (int x = 0; x < target.frame.width; ++x)
-            for (int b = 0; b < Scene::format::bytes; ++b) target.frame.at(x, y)[b] = px[b];
+    const FrameView<typename Scene::format>& f = target.frame;
+    const int row = f.width * bytes;
+    bool words = 4 % bytes == 0 && row % 4 == 0 && f.stride % 4 == 0 &&
+                       reinterpret_cast<std::uintptr_t>(f.pixels) % 4 == 0;
+    if (std::is_constant_evaluated()) words = false;
+    if (words) {
+        std::uint8_t pattern[4];
+        for (std::size_t b = 0; b < 4; ++b) pattern[b] = px[b % static_cast<std::size_t>(bytes)];
+        std::uint32_t w = 0;
+        __builtin_memcpy(&w, pattern, 4);
+        for (int y = 0; y < f.height; ++y) {
+            auto* p = reinterpret_cast<std::uint32_t*>(f.at(0, y));
+            for (int i = 0; i < row / 4; ++i) p[static_cast<std::size_t>(i)] = w;
+        }
+    } else {
+        for (int y = 0; y < f.height; ++y)
+            for (int x = 0; x < f.width; ++x)
+                for (int b = 0; b < bytes; ++b) f.at(x, y)[b] = px[b];
+    }
     if (target.depth != nullptr)
-        for (int i = 0; i < target.frame.width * target.frame.height; ++i) target.depth[i] = 0xFFFF;
+        for (int i = 0; i < f.width * f.height; ++i) target.depth[i] = 0xFFFF;
 }
 
 }  // namespace glint

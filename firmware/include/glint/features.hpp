@@ -25,6 +25,8 @@ struct Features {
     bool perspective_correct = true;  // the per-pixel 1/w correction
     bool clipping = true;             // near/far/guard-band clipping; off: the scene never leaves the view volume
                                       // (the baker checks every pose), and a triangle that would is dropped
+    bool wide_triangles = true;       // triangles 1024 pixels or more across (64-bit rasterizer walk); off:
+                                      // the baker found none in any pose, and one that would be is not drawn
 
     constexpr bool specular() const { return phong_specular || blinn_specular; }
     friend constexpr bool operator==(const Features&, const Features&) = default;

@@ -15,8 +15,9 @@
 //   - Viewport: X = 8W·(1 + x_c/w), Y = 8H·(1 - y_c/w) in sub-pixels (4 fraction bits), rounded once.
 //     Depth: z = far·(d - near) / (d·(far - near)) (perspective; affine in screen space, so it interpolates
 //     linearly) or (d - near) / (far - near) (orthographic), as 16 bits.
-//   - Back faces (seen from the eye, by the view-space winding) are culled when asked; with perspective a
-//     triangle faces away when its plane's normal points away from the eye: N·P0 >= 0.
+//   - Back faces (seen from the eye, by the view-space winding) are culled when asked (render.hpp): a
+//     triangle that needs no clipping by its snapped screen winding, which in front of the eye is the
+//     view-space one; one that does by its plane: with perspective it faces away when N·P0 >= 0.
 //   - Costs: per vertex two 64-bit divisions for the screen position and one for the depth (render.hpp maps
 //     each vertex once); per triangle a 64-bit cross product for culling. Clipping costs divisions only for
 //     the edges it cuts.

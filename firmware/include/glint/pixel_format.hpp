@@ -6,10 +6,14 @@
 //     dithering, the panels' wire formats) plug in the same way; the renderer is a template over the format.
 //   - Channels round to nearest: v8 = round(255·c), v5 = round(31·c), v6 = round(63·c). RGB565 is stored
 //     in native byte order in memory (the panel drivers send it big-endian).
-//   - Grey uses Rec. 601 luma weights in 8.8 fixed point: (77 r + 150 g + 29 b) / 256.
+//   - Grey uses Rec. 601 luma weights in 8.8 fixed point: (77 r + 150 g + 29 b) / 256. Grey8 stores
+//     round(255·luma); Grey4 stores the level round(15·luma), 0..15, in a byte of its own: the renderer
+//     addresses whole bytes, and packing two pixels per byte (as 16-grey panels such as the SSD0323 take
+//     them) belongs to the panel's driver, which streams the frame out anyway.
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "glint/color.hpp"
 #include "glint/fixed.hpp"
@@ -49,6 +53,12 @@ struct Rgb565 {
     }
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         const std::uint16_t v = pack(c);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+        if (!std::is_constant_evaluated()) {  // one halfword store (ARMv7-M, x86) instead of two byte stores
+            __builtin_memcpy(p, &v, 2);
+            return;
+        }
+#endif
         p[0] = static_cast<std::uint8_t>(v & 0xFF);  // little-endian in memory, whatever the host
         p[1] = static_cast<std::uint8_t>(v >> 8);
     }
@@ -70,6 +80,18 @@ struct Grey8 {
     }
     static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
         const u1_15 g = detail::expand_channel(p[0], 255);
+        return {g, g, g};
+    }
+};
+
+struct Grey4 {
+    static constexpr int bytes = 1;
+    static constexpr const char* name = "grey4";
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
+        p[0] = static_cast<std::uint8_t>(detail::quantize_channel(Grey8::luma(c), 15));
+    }
+    static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
+        const u1_15 g = detail::expand_channel(p[0], 15);
         return {g, g, g};
     }
 };

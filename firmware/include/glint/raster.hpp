@@ -1,5 +1,5 @@
-// glint/raster.hpp — the scanline rasterizer: coverage by the top-left rule, screen-space interpolation
-// weights, and the 16-bit depth test.
+// glint/raster.hpp — the scanline rasterizer: coverage by the top-left rule, interpolation along the edges
+// and the scanlines, and the 16-bit depth test.
 //
 // Conventions
 //   - Screen coordinates are sub-pixel integers, 4 fraction bits (1 pixel = 16). Row 0 is the top; the centre
@@ -8,19 +8,30 @@
 //     top-left rule for centres on an edge: left and top edges are in, right and bottom edges are out. Every
 //     edge is evaluated from its upper end, so two triangles sharing an edge split its pixels exactly: no gap,
 //     no pixel drawn twice.
-//   - The triangle is walked top to bottom; on each scanline the span between the two active edges is walked
-//     left to right. Each edge's crossing with the scanline is ceil(((x_top - 8)·dy + (y - y_top)·dx) / 16dy),
-//     exact, stepped from row to row by a quotient-and-remainder walk (one division per edge, not per row:
-//     on Cortex-M0 a 64-bit division costs hundreds of instructions).
-//   - Interpolation is linear in screen space, as in the lecture: along each edge to the span's first pixel,
-//     then along the scanline. The barycentric numerators n1, n2 (twice the areas of the sub-triangles, exact
-//     integers) are stepped along the scanline and the weights λ1 = n1/A, λ2 = n2/A (A = twice the
-//     triangle's area) formed in q2_30 with one reciprocal per triangle; an attribute is
-//     a0 + λ1·(a1 - a0) + λ2·(a2 - a0). Depth and small attributes (colours) are stepped instead: the exact
-//     value at each span's first pixel, then one 32-bit addition per pixel.
+//   - The triangle is walked top to bottom; on each scanline the span between the left and the right edge is
+//     walked left to right. An edge's crossing with a scanline is ceil(((x_top - 8)·dy + (y - y_top)·dx) /
+//     16dy), exact, stepped from row to row by a quotient-and-remainder walk: one division per edge, none per
+//     row. A triangle whose bounding box is under 1024 pixels on each side is walked in 32-bit integers
+//     relative to its box (one instruction per division on Cortex-M3); wider ones, which only clipping to the
+//     guard band produces, in 64-bit (the `Wide` path, compiled only when the scene can have them).
+//   - Interpolation is linear in screen space, as in the lecture: stepped along the left edge from row to row,
+//     then along the scanline, one 32-bit addition per attribute per pixel. Stepped values carry 14 fraction
+//     bits below their raw unit (attributes within 0 .. 2^16 raw units: depth, u1_15 colours); a span that
+//     starts clipped at the left border starts from the exact value. The steps are rounded once per
+//     triangle: across an image of up to 4096 x 4096 pixels the drift stays below 0.4 raw units, so a value
+//     rounded to its raw unit stays within its vertices' range (no clamping per pixel). Accumulators are
+//     unsigned, so the steps wrap without undefined behaviour.
+//   - Weights (for attributes that are not stepped): λ1 = n1/A, λ2 = n2/A in q2_30, where n1, n2 are twice the
+//     sub-triangles' areas (exact integers, stepped per pixel) and A twice the triangle's; one reciprocal per
+//     triangle, two products per pixel.
 //   - Depth: 16-bit, z = 0 at the near plane, 0xFFFF at the far plane; a pixel is drawn when its z is strictly
 //     less than the stored one. A null depth buffer disables the test.
+//   - Bands: only rows [row_begin, row_end) of the window are drawn, and the depth buffer holds those rows
+//     only; a frame drawn band by band equals the frame drawn whole, bit for bit (every value is a function of
+//     the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
+//   - Costs per triangle: one 64-by-32-bit division (the reciprocal) and up to six 32-bit divisions (the
+//     edges); per row two edge steps; per pixel the depth test and one addition per stepped attribute.
 #pragma once
 
 #include <cstddef>
@@ -36,42 +47,79 @@ struct ScreenVertex {
     std::uint16_t z = 0;        // depth
 };
 
+// The part of the frame a rasterize() call draws: columns [0, width), rows [row_begin, row_end).
+struct RasterWindow {
+    int width = 0;
+    int row_begin = 0, row_end = 0;
+};
+
 // What the rasterizer hands the shading stage for each pixel that passes the depth test.
 template <int Stepped = 0>
 struct BasicFragment {
     int x, y;                    // pixel
     q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2); only
                                  // when the weights were asked for
-    std::int64_t n1, n2, area;   // the exact numerators and denominator, l = n / area (n1, n2 with the weights)
     std::uint16_t z;
-    std::int32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, in their own raw units
+    std::uint32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, in their own raw units
 };
 using Fragment = BasicFragment<0>;
 
 namespace detail {
 
-constexpr std::int64_t ceil_div(std::int64_t n, std::int64_t d) {  // d > 0
+template <typename I>
+constexpr I ceil_div(I n, I d) {  // d > 0
     return n >= 0 ? (n + d - 1) / d : -((-n) / d);
 }
 
-// The first pixel column whose centre is at or right of an edge, ceil(N(y) / D), on successive scanlines, exact, without a division per row:
-// N(y) = (x_top - 8)·dy + (y - y_top)·dx and D = 16·dy grow by 16·dx = qs·D + rs per row, so the quotient
-// steps by qs or qs + 1 and the remainder r = q·D - N stays in [0, D).
+// 1/a for 0 < a < 2^62, as m · 2^-shift with m in (2^31, 2^32): one 64-bit division per triangle, then
+// scale() is two 32 x 32 -> 64-bit products (UMULL on Cortex-M3).
+struct Reciprocal {
+    std::uint64_t m = 0;
+    int shift = 0;
+    explicit constexpr Reciprocal(std::uint64_t a) {
+        const int b = bit_length(a);  // a in [2^(b-1), 2^b)
+        const std::uint64_t an = b > 32 ? a >> (b - 32) : a << (32 - b);  // in [2^31, 2^32)
+        m = (std::uint64_t{1} << 63) / an;
+        if (m > 0xFFFFFFFFu) m = 0xFFFFFFFFu;  // a a power of two: 2^32 - 1 is 2^-32 off
+        shift = 31 + b;                        // 1/a ≈ m / 2^(31 + b)
+    }
+    // round(g · 2^bits / a) within one unit, for results below 2^62 in magnitude.
+    constexpr std::int64_t scale(std::int64_t g, int bits) const {
+        const std::uint64_t u = magnitude(g);
+        const std::uint64_t hi = (u >> 32) * m, lo = (u & 0xFFFFFFFFu) * m;  // u·m = hi·2^32 + lo
+        const int s = shift - bits;
+        std::uint64_t r;
+        if (s >= 32) {
+            r = round_shift(hi + (lo >> 32), s - 32);
+        } else {
+            r = (hi << (32 - s)) + round_shift(lo, s);
+        }
+        const auto v = static_cast<std::int64_t>(r);
+        return g < 0 ? -v : v;
+    }
+};
+
+// The first pixel column whose centre is at or right of an edge, ceil(N(y) / D), on successive scanlines, exact,
+// without a division per row: N(y) = (x_top - 8)·dy + (y - y_top)·dx and D = 16·dy grow by 16·dx = qs·D + rs per
+// row, so the quotient steps by qs or qs + 1 (`carry`) and the remainder r = q·D - N stays in [0, D).
+template <typename I>
 struct EdgeWalker {
-    std::int64_t q = 0, r = 0, d = 1, qs = 0, rs = 0;
-    constexpr void start(const ScreenVertex& top, const ScreenVertex& bottom, std::int64_t y) {
-        const std::int64_t dx = std::int64_t{bottom.x} - top.x, dy = std::int64_t{bottom.y} - top.y;
+    I q = 0, r = 0, d = 1, qs = 0, rs = 0;
+    bool carry = false;  // the last step was qs + 1
+    constexpr void start(const ScreenVertex& top, const ScreenVertex& bottom, I y) {
+        const I dx = I{bottom.x} - I{top.x}, dy = I{bottom.y} - I{top.y};
         d = 16 * dy;
-        const std::int64_t n = (std::int64_t{top.x} - 8) * dy + (y - top.y) * dx;
+        const I n = (I{top.x} - 8) * dy + (y - I{top.y}) * dx;
         q = ceil_div(n, d);
         r = q * d - n;
-        const std::int64_t inc = 16 * dx;
+        const I inc = 16 * dx;
         qs = inc >= 0 ? inc / d : -ceil_div(-inc, d);  // floor
         rs = inc - qs * d;
     }
     constexpr void next() {
-        const std::int64_t t = rs - r;
-        if (t > 0) {
+        const I t = rs - r;
+        carry = t > 0;
+        if (carry) {
             q += qs + 1;
             r = d - t;
         } else {
@@ -81,129 +129,215 @@ struct EdgeWalker {
     }
 };
 
-// Stepped attributes carry 14 fraction bits below their raw unit, in 32 bits: values up to 2^16 raw units
-// (depth, u1_15 colours). Each span starts from the exact value; the per-pixel step is rounded once per
-// triangle, so across a span of w pixels the drift stays below w · 2^-15 raw units.
 inline constexpr int step_bits = 14;
 
-}  // namespace detail
+// Whether the 32-bit walk fits: coordinates relative to the bounding box below 2^14 (products below 2^29).
+constexpr bool fits_narrow_walk(const ScreenVertex (&v)[3]) {
+    auto extent = [](std::int32_t a, std::int32_t b, std::int32_t c) {
+        const std::int32_t lo = a < b ? (a < c ? a : c) : (b < c ? b : c), hi = a > b ? (a > c ? a : c) : (b > c ? b : c);
+        return std::int64_t{hi} - lo;
+    };
+    return extent(v[0].x, v[1].x, v[2].x) < (1 << 14) - 32 && extent(v[0].y, v[1].y, v[2].y) < (1 << 14) - 32;
+}
 
-// Walks the pixels of triangle v[0..2] inside [0, width) x [0, height), in either winding. For each pixel
-// whose depth passes, calls shade(const BasicFragment<Stepped>&) and stores the depth. Degenerate triangles
-// draw nothing.
-//   Stepped: how many extra attributes to interpolate incrementally (values[k][0..2] at the vertices, each
-//            within 0 .. 2^16): the lecture's method, a start value per span and one addition per pixel.
-//   Weights: whether each fragment needs l1, l2 and the exact numerators n1, n2 (two 64-bit products per
-//            pixel); without them a pixel costs a few 32-bit additions and the depth test.
-template <int Stepped, bool Weights, typename Shade>
-constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], int width, int height,
-                         std::uint16_t* depth, Shade&& shade) {
-    std::int64_t area = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) -
-                        (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
-    if (area == 0) return;
-    const std::int64_t sign = area > 0 ? 1 : -1;
-    area *= sign;
-
-    // λ = n / area as q2_30 through one reciprocal: area is brought below 2^31 by a shift s (n follows it),
-    // then λ = (n >> s) · floor(2^61 / (area >> s)) >> 31. Inside the triangle 0 <= n <= area, so no overflow.
-    const int bits = detail::bit_length(static_cast<std::uint64_t>(area));
-    const int s = bits > 31 ? bits - 31 : 0;
-    const std::int64_t recip = (std::int64_t{1} << 61) / (area >> s);
-    auto weight = [&](std::int64_t n) { return q2_30::from_raw(static_cast<std::int32_t>(((n >> s) * recip) >> 31)); };
+template <int Stepped, bool Weights, bool Depth, typename I, typename Shade>
+constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
+                            Shade& shade) {
+    const std::int64_t area_signed = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) -
+                                     (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
+    const std::int64_t sign = area_signed > 0 ? 1 : -1;
+    const std::int64_t area = area_signed * sign;
 
     // Sort by y (stable on ties, which only decides which horizontal edge is skipped).
     int i0 = 0, i1 = 1, i2 = 2;
     if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
     if (v[i2].y < v[i1].y) { const int t = i1; i1 = i2; i2 = t; }
     if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
-    const ScreenVertex &top = v[i0], &mid = v[i1], &bot = v[i2];
 
-    // Rows whose centre y satisfies top.y <= y < bot.y.
-    std::int64_t row = detail::ceil_div(std::int64_t{top.y} - 8, 16);
-    std::int64_t row_end = detail::ceil_div(std::int64_t{bot.y} - 8, 16);
-    if (row < 0) row = 0;
-    if (row_end > height) row_end = height;
+    // Rows whose centre y satisfies top.y <= y < bot.y, inside the window.
+    std::int64_t row = ceil_div<std::int64_t>(std::int64_t{v[i0].y} - 8, 16);
+    std::int64_t row_end = ceil_div<std::int64_t>(std::int64_t{v[i2].y} - 8, 16);
+    if (row < win.row_begin) row = win.row_begin;
+    if (row_end > win.row_end) row_end = win.row_end;
+    if (row >= row_end) return;
 
-    const std::int64_t dx20 = std::int64_t{v[2].x} - v[0].x, dy20 = std::int64_t{v[2].y} - v[0].y;
-    const std::int64_t dx10 = std::int64_t{v[1].x} - v[0].x, dy10 = std::int64_t{v[1].y} - v[0].y;
-    const std::int64_t step1 = sign * 16 * dy20, step2 = -sign * 16 * dy10;  // numerators per pixel
+    // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
+    const std::int32_t minx = v[0].x < v[1].x ? (v[0].x < v[2].x ? v[0].x : v[2].x) : (v[1].x < v[2].x ? v[1].x : v[2].x);
+    const std::int64_t ox = minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
+    ScreenVertex r[3];
+    for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy), v[k].z};
+    const ScreenVertex &top = r[i0], &mid = r[i1], &bot = r[i2];
 
-    // Depth and the stepped attributes: value at vertex 0, the differences, the per-pixel step.
+    const std::int64_t dx20 = std::int64_t{r[2].x} - r[0].x, dy20 = std::int64_t{r[2].y} - r[0].y;
+    const std::int64_t dx10 = std::int64_t{r[1].x} - r[0].x, dy10 = std::int64_t{r[1].y} - r[0].y;
+    // Twice the sub-triangle areas n1 (opposite vertex 1), n2 at sub-pixel point (px, py): their change per
+    // pixel to the right and per row down.
+    auto n1_at = [&](std::int64_t px, std::int64_t py) { return sign * ((px - r[0].x) * dy20 - dx20 * (py - r[0].y)); };
+    auto n2_at = [&](std::int64_t px, std::int64_t py) { return sign * (dx10 * (py - r[0].y) - (px - r[0].x) * dy10); };
+    const std::int64_t n1_dx = sign * 16 * dy20, n2_dx = -sign * 16 * dy10, n1_dy = -sign * 16 * dx20, n2_dy = sign * 16 * dx10;
+    const Reciprocal inv_area(static_cast<std::uint64_t>(area));
+
+    // Depth and the stepped attributes: value at vertex 0, the differences, the change per pixel (as
+    // numerators over the area, and stepped with 14 fraction bits).
     constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
-    std::int32_t base[N], d1[N], d2[N], step[N];
+    constexpr std::int64_t steep = std::int64_t{1} << 29;  // see `follow` below
+    bool steep_x[N] = {};
+    std::int32_t d1[N], d2[N];
+    std::uint32_t base[N], sx[N];
+    std::int64_t gx[N], gy[N];
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k == 0 ? v[0].z : values[k - 1][0];
         d1[k] = (k == 0 ? v[1].z : values[k - 1][1]) - a0;
         d2[k] = (k == 0 ? v[2].z : values[k - 1][2]) - a0;
-        base[k] = a0;
-        const std::int64_t num = (std::int64_t{d1[k]} * step1 + std::int64_t{d2[k]} * step2) * (std::int64_t{1} << detail::step_bits);
-        step[k] = static_cast<std::int32_t>(num >= 0 ? (num + area / 2) / area : -((-num + area / 2) / area));
+        base[k] = static_cast<std::uint32_t>(a0) << step_bits;
+        gx[k] = d1[k] * n1_dx + d2[k] * n2_dx;
+        gy[k] = d1[k] * n1_dy + d2[k] * n2_dy;
+        const std::int64_t s = inv_area.scale(gx[k], step_bits);
+        sx[k] = static_cast<std::uint32_t>(s);  // modulo 2^32: the accumulators wrap, the values they reach do not
+        steep_x[k] = s >= steep || -s >= steep;
     }
+    // The exact value at a pixel centre (relative sub-pixel coordinates), through the q2_30 weights.
+    auto exact = [&](std::uint32_t (&acc)[N], std::int64_t px, std::int64_t py) {
+        const std::int64_t l1 = inv_area.scale(n1_at(px, py), 30), l2 = inv_area.scale(n2_at(px, py), 30);
+        for (std::size_t k = 0; k < N; ++k)
+            acc[k] = base[k] + static_cast<std::uint32_t>(round_shift(d1[k] * l1 + d2[k] * l2, 30 - step_bits));
+    };
 
-    if (row >= row_end) return;
-    detail::EdgeWalker long_edge, short_edge;
-    long_edge.start(top, bot, 16 * row + 8);
-    bool upper = 16 * row + 8 < mid.y;  // the short edge in use: top -> mid, then mid -> bottom
-    if (upper) short_edge.start(top, mid, 16 * row + 8);
-    else short_edge.start(mid, bot, 16 * row + 8);
-    for (; row < row_end; ++row, long_edge.next(), short_edge.next()) {
-        const std::int64_t yc = 16 * row + 8;
-        if (upper && yc >= mid.y) {
-            upper = false;
-            short_edge.start(mid, bot, yc);
+    // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it.
+    const bool long_left = (std::int64_t{mid.x} - top.x) * (std::int64_t{bot.y} - top.y) -
+                               (std::int64_t{bot.x} - top.x) * (std::int64_t{mid.y} - top.y) > 0;
+    EdgeWalker<I> long_edge, short_edge;
+    I y = static_cast<I>(16 * (row - oy) + 8);
+    long_edge.start(top, bot, y);
+    bool upper = y < mid.y;  // the short edge in use: top -> mid, then mid -> bottom
+    if (upper) short_edge.start(top, mid, y);
+    else short_edge.start(mid, bot, y);
+
+    // The value at the left edge's pixel, and its change per row for a step of qs and of qs + 1 columns.
+    // Each rounded step is within 1.25 units (of 2^-14 raw) while it is below 2^29 units (the qs + 1 step
+    // within 2.5); the walk restarts from the exact values every 512 rows, so rows and columns drift less than
+    // 512 · 2.5 + 4096 · 1.25 units, below half a raw unit. An attribute with steeper steps (a sliver: its whole
+    // range within a pixel or two) takes its exact value on every row instead, and its spans are at most three
+    // pixels long. Which attributes are steep depends on each one's own gradient only, so an attribute's
+    // values (depth above all) do not depend on which others are interpolated with it.
+    std::uint32_t left[N], inc[2][N];
+    bool steep_row[N] = {};
+    bool any_steep = false;
+    int countdown = 0;
+    auto follow = [&](const EdgeWalker<I>& e) {
+        exact(left, 16 * std::int64_t{e.q} + 8, y);
+        any_steep = false;
+        for (std::size_t k = 0; k < N; ++k) {
+            const std::int64_t s = inv_area.scale(gy[k] + std::int64_t{e.qs} * gx[k], step_bits);
+            steep_row[k] = steep_x[k] || s >= steep || -s >= steep;  // the qs + 1 step differs by sx
+            any_steep = any_steep || steep_row[k];
+            inc[0][k] = static_cast<std::uint32_t>(s);
+            inc[1][k] = inc[0][k] + sx[k];
         }
-        const std::int64_t c_long = long_edge.q, c_short = short_edge.q;
-        std::int64_t c0 = c_long < c_short ? c_long : c_short;
-        std::int64_t c1 = c_long < c_short ? c_short : c_long;
-        if (c0 < 0) c0 = 0;
-        if (c1 > width) c1 = width;
-        if (c0 >= c1) continue;
-        // Numerators at the first centre of the span, then stepped by one pixel (16 sub-pixel units).
-        const std::int64_t px = 16 * c0 + 8 - v[0].x, py = yc - v[0].y;
-        std::int64_t n1 = sign * (px * dy20 - dx20 * py);
-        std::int64_t n2 = sign * (dx10 * py - px * dy10);
-        // Exact start values of the stepped attributes, from the weights at the span's first pixel.
-        std::int32_t acc[N];
-        {
-            const std::int64_t l1 = weight(n1).raw, l2 = weight(n2).raw;
-            for (std::size_t k = 0; k < N; ++k)
-                acc[k] = (base[k] << detail::step_bits) +
-                         static_cast<std::int32_t>(detail::round_shift(d1[k] * l1 + d2[k] * l2, 30 - detail::step_bits));
-        }
-        std::uint16_t* zrow = depth != nullptr ? depth + row * width : nullptr;
-        BasicFragment<Stepped> f{};
-        f.y = static_cast<int>(row);
-        f.area = area;
-        for (std::int64_t c = c0; c < c1; ++c) {
-            const std::int32_t zr = (acc[0] + (1 << (detail::step_bits - 1))) >> detail::step_bits;
-            const auto z16 = static_cast<std::uint16_t>(zr < 0 ? 0 : (zr > 0xFFFF ? 0xFFFF : zr));
-            const bool visible = zrow == nullptr || z16 < zrow[c];
-            if (visible) {
-                if (zrow != nullptr) zrow[c] = z16;
-                f.x = static_cast<int>(c);
-                f.z = z16;
-                if constexpr (Weights) {
-                    f.n1 = n1;
-                    f.n2 = n2;
-                    f.l1 = weight(n1);
-                    f.l2 = weight(n2);
-                }
-                for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = (acc[k] + (1 << (detail::step_bits - 1))) >> detail::step_bits;
-                shade(static_cast<const BasicFragment<Stepped>&>(f));
+        countdown = 512;
+    };
+    follow(long_left ? long_edge : short_edge);
+
+    std::uint16_t* zrow = Depth && depth != nullptr ? depth + (row - win.row_begin) * win.width : nullptr;
+    BasicFragment<Stepped> f{};
+    for (;;) {
+        std::int64_t c0 = std::int64_t{(long_left ? long_edge : short_edge).q} + ox;
+        std::int64_t c1 = std::int64_t{(long_left ? short_edge : long_edge).q} + ox;
+        if (c1 > win.width) c1 = win.width;
+        if (c0 < c1 && c1 > 0) {
+            std::uint32_t acc[N];
+            if (c0 < 0) {  // clipped at the left border: the exact value at column 0
+                c0 = 0;
+                exact(acc, 16 * (0 - ox) + 8, y);
+            } else {
+#pragma GCC unroll 8
+                for (std::size_t k = 0; k < N; ++k) acc[k] = left[k];
             }
-            for (std::size_t k = 0; k < N; ++k) acc[k] += step[k];
+            I n1 = 0, n2 = 0;
             if constexpr (Weights) {
-                n1 += step1;
-                n2 += step2;
+                n1 = static_cast<I>(n1_at(16 * (c0 - ox) + 8, y));
+                n2 = static_cast<I>(n2_at(16 * (c0 - ox) + 8, y));
             }
+            f.y = static_cast<int>(row);
+            for (int c = static_cast<int>(c0); c < static_cast<int>(c1); ++c) {
+                const auto z16 = static_cast<std::uint16_t>((acc[0] + (1u << (step_bits - 1))) >> step_bits);
+                if (!Depth || zrow == nullptr || z16 < zrow[c]) {
+                    if (Depth && zrow != nullptr) zrow[c] = z16;
+                    f.x = c;
+                    f.z = z16;
+                    if constexpr (Weights) {
+                        f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
+                        f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
+                    }
+#pragma GCC unroll 8
+                    for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = (acc[k] + (1u << (step_bits - 1))) >> step_bits;
+                    shade(static_cast<const BasicFragment<Stepped>&>(f));
+                }
+#pragma GCC unroll 8
+                for (std::size_t k = 0; k < N; ++k) acc[k] += sx[k];
+                if constexpr (Weights) {
+                    n1 += static_cast<I>(n1_dx);
+                    n2 += static_cast<I>(n2_dx);
+                }
+            }
+        }
+        if (++row >= row_end) return;
+        y += 16;
+        if (Depth && zrow != nullptr) zrow += win.width;
+        long_edge.next();
+        short_edge.next();
+        if (upper && y >= mid.y) {
+            upper = false;
+            short_edge.start(mid, bot, y);
+            if (!long_left) {
+                follow(short_edge);
+                continue;
+            }
+        }
+        const EdgeWalker<I>& le = long_left ? long_edge : short_edge;
+        if (--countdown == 0) {
+            exact(left, 16 * std::int64_t{le.q} + 8, y);
+            countdown = 512;
+        } else if (any_steep) {
+            std::uint32_t e[N];
+            exact(e, 16 * std::int64_t{le.q} + 8, y);
+            const std::uint32_t(&step)[N] = inc[le.carry ? 1 : 0];
+            for (std::size_t k = 0; k < N; ++k) left[k] = steep_row[k] ? e[k] : left[k] + step[k];
+        } else {
+            const std::uint32_t(&step)[N] = inc[le.carry ? 1 : 0];
+#pragma GCC unroll 8
+            for (std::size_t k = 0; k < N; ++k) left[k] += step[k];
         }
     }
 }
 
-// The plain form: depth only, with the weights for every fragment.
+}  // namespace detail
+
+// Walks the pixels of triangle v[0..2] inside the window, in either winding. For each pixel whose depth
+// passes, calls shade(const BasicFragment<Stepped>&) and stores the depth. Degenerate triangles draw nothing.
+//   Stepped: how many extra attributes to interpolate incrementally (values[k][0..2] at the vertices, each
+//            within 0 .. 2^16): the lecture's method, stepped along the edges and the scanline.
+//   Weights: whether each fragment needs l1, l2 (two products per pixel); without them a pixel costs the
+//            depth test and one 32-bit addition per attribute.
+//   Wide:    whether triangles of 1024 pixels or more across can occur (only with clipping to the guard
+//            band); without it such a triangle is not drawn.
+//   Depth:   whether the depth test is compiled in (then a null `depth` still disables it at run time).
+template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typename Shade>
+constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
+                         Shade&& shade) {
+    if ((std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) == (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y))
+        return;  // zero area
+    if (detail::fits_narrow_walk(v)) {
+        detail::rasterize_in<Stepped, Weights, Depth, std::int32_t>(v, values, win, depth, shade);
+    } else if constexpr (Wide) {
+        detail::rasterize_in<Stepped, Weights, Depth, std::int64_t>(v, values, win, depth, shade);
+    }
+}
+
+// The plain form: the whole window, depth only, with the weights for every fragment.
 template <typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], int width, int height, std::uint16_t* depth, Shade&& shade) {
-    rasterize<0, true>(v, nullptr, width, height, depth, static_cast<Shade&&>(shade));
+    rasterize<0, true>(v, nullptr, RasterWindow{width, 0, height}, depth, static_cast<Shade&&>(shade));
 }
 
 }  // namespace glint

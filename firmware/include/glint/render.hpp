@@ -123,18 +123,30 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
         const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
-        const detail::TriangleCross cross = detail::triangle_cross(p0, p1, p2);
-        if (cross.x == 0 && cross.y == 0 && cross.z == 0) continue;  // degenerate
-        if (cull_backfaces) {
-            // Only the sign matters: the cross product brought below 2^30, then its dot with P0 (perspective)
-            // or its z (orthographic).
-            const int sh = detail::excess_bits(cross.x, cross.y, cross.z, 30);
-            const std::int64_t cx = cross.x >> sh, cy = cross.y >> sh, cz = cross.z >> sh;
-            const std::int64_t facing = proj.perspective ? cx * (p0.x.raw >> 2) + cy * (p0.y.raw >> 2) + cz * (p0.z.raw >> 2) : -cz;
-            if (facing >= 0) continue;
+        const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
+        if (inside) {
+            // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
+            // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
+            // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
+            const ScreenVertex &a = v[0]->screen, &b = v[1]->screen, &c = v[2]->screen;
+            const std::int64_t area = (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{c.x} - a.x) * (std::int64_t{b.y} - a.y);
+            if (area == 0 || (cull_backfaces && area > 0)) continue;
         }
-        const Vec3<q2_30> face = need_face_normal ? detail::normalize_raw<q2_30>(cross.x, cross.y, cross.z, 0).direction : Vec3<q2_30>{};
-        if (v[0]->inside && v[1]->inside && v[2]->inside) {  // the common case: no clipping
+        Vec3<q2_30> face{};
+        if (!inside || need_face_normal) {
+            const detail::TriangleCross cross = detail::triangle_cross(p0, p1, p2);
+            if (cross.x == 0 && cross.y == 0 && cross.z == 0) continue;  // degenerate
+            if (cull_backfaces && !inside) {
+                // Only the sign matters: the cross product brought below 2^30, then its dot with P0 (perspective)
+                // or its z (orthographic).
+                const int sh = detail::excess_bits(cross.x, cross.y, cross.z, 30);
+                const std::int64_t cx = cross.x >> sh, cy = cross.y >> sh, cz = cross.z >> sh;
+                const std::int64_t facing = proj.perspective ? cx * (p0.x.raw >> 2) + cy * (p0.y.raw >> 2) + cz * (p0.z.raw >> 2) : -cz;
+                if (facing >= 0) continue;
+            }
+            if (need_face_normal) face = detail::normalize_raw<q2_30>(cross.x, cross.y, cross.z, 0).direction;
+        }
+        if (inside) {
             ClipVertex cv[3];
             const ClipVertex* clip[3] = {&cv[0], &cv[1], &cv[2]};
             const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
@@ -190,7 +202,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
     for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.frame.height, scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
-        const int W = target.frame.width, H = target.frame.height;
+        const RasterWindow window{target.frame.width, 0, target.frame.height};
         if constexpr (F.flat) {
             if (obj.shading == Shading::flat) {
                 if (t != shaded) {  // the model once per source triangle, at its centroid
@@ -203,7 +215,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     const Vec3<q16_16> centroid{mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
                     flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
                 }
-                rasterize<0, false>(sv, nullptr, W, H, depth, [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y), flat_colour); });
+                rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth,
+                                                      [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y), flat_colour); });
                 return;
             }
         }
@@ -228,8 +241,12 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     }
                 }
             }
+            // A clipped triangle's corners are blends of the source corners; an unclipped one's are the corners.
+            bool identity = true;
+            for (int k = 0; k < 3; ++k)
+                for (int j = 0; j < 3; ++j) identity = identity && clip[k]->b[j].raw == (j == k ? q2_30::one().raw : 0);
             detail::Corner c[3];
-            for (int k = 0; k < 3; ++k) c[k] = detail::blend_corner(clip[k]->b, corner);
+            for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);
             std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
             const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
             if (correct) {
@@ -242,13 +259,19 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 const std::int32_t colours[3][3] = {{c[0].colour.r.raw, c[1].colour.r.raw, c[2].colour.r.raw},
                                                     {c[0].colour.g.raw, c[1].colour.g.raw, c[2].colour.g.raw},
                                                     {c[0].colour.b.raw, c[1].colour.b.raw, c[2].colour.b.raw}};
-                rasterize<3, false>(sv, colours, W, H, depth, [&](const BasicFragment<3>& fr) {
-                    auto channel = [](std::int32_t x) { return u1_15::from_raw(static_cast<std::uint16_t>(x < 0 ? 0 : (x > 32768 ? 32768 : x))); };
+                // The stepped values stay within the corners' range (raster.hpp), and the corners within [0, 1]
+                // (illuminate() saturates): no clamping. Said to the compiler, which drops the pixel format's
+                // clamp; a build with -fsanitize=unreachable checks it.
+                rasterize<3, false, F.wide_triangles, F.depth_test>(sv, colours, window, depth, [&](const BasicFragment<3>& fr) {
+                    auto channel = [](std::uint32_t x) {
+                        if (x > 32768u) __builtin_unreachable();
+                        return u1_15::from_raw(static_cast<std::uint16_t>(x));
+                    };
                     Format::store(target.frame.at(fr.x, fr.y), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
                 });
                 return;
             }
-            rasterize<0, true>(sv, nullptr, W, H, depth, [&](const Fragment& fr) {
+            rasterize<0, true, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [&](const Fragment& fr) {
                 q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
                 if (correct) correct_perspective(l, inv_w);
                 Rgb<u1_15> colour{};

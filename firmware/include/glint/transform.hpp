@@ -46,7 +46,10 @@ constexpr Vec3<q16_16> apply(const Affine& a, const Vec3<q16_16>& p) {
 constexpr Vec3<q2_30> apply(const NormalMatrix& a, const Vec3<q2_30>& n) {
     const Vec3<q2_30> raw{detail::row_dot<q2_30>(a.m[0], n, 0, 30), detail::row_dot<q2_30>(a.m[1], n, 0, 30),
                           detail::row_dot<q2_30>(a.m[2], n, 0, 30)};
-    return normalize(raw);
+    // A rotation keeps unit normals unit (to a few 2^-30): |n|^2 within 2^-26 of 1 costs one dot product
+    // instead of a normalisation.
+    const std::int32_t n2 = dot(raw, raw).raw, one = std::int32_t{1} << 30;
+    return n2 > one - 16 && n2 < one + 16 ? raw : normalize(raw);
 }
 
 }  // namespace glint

@@ -6,6 +6,7 @@
 // from it contains nothing else. Same scene and options, same bytes.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "glint/features.hpp"
@@ -17,6 +18,7 @@ struct BakeOptions {
     int frames = 1;                     // turntable frames to bake (poses per object)
     std::string name = "baked_scene";   // the C++ struct the header defines
     std::string source;                 // how the header names its scene file (default: scene.source)
+    std::optional<Shading> shading;     // override every object's shading
 };
 
 // What the scene uses: light kinds, attenuation, specular models, shading modes, perspective correction, and

@@ -12,6 +12,8 @@
 //     at the centroid or at every pixel, interpolated with exact screen-space weights.
 //   - Images are 8-bit RGB. `shade` is the shaded colour rounded to 8 bits (what comparisons use); `pixels`
 //     is what the scene's pixel format stores, expanded to 8 bits (what a panel shows, what PNGs hold).
+//     render_fixed() also keeps `stored`: the frame buffer byte for byte as firmware holds it (the format's
+//     store() of each pixel, row-major), what glint/checksum.hpp and a device's frame are compared on.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +36,7 @@ struct Image {
     std::vector<std::uint8_t> shade;    // 3 bytes per pixel
     std::vector<std::uint8_t> pixels;   // 3 bytes per pixel, after the pixel format
     std::vector<std::uint8_t> covered;  // 1 where a triangle was drawn
+    std::vector<std::uint8_t> stored;   // render_fixed only: the format's bytes per pixel, as firmware stores them
 };
 
 // An image of the scene's size and format, every buffer allocated, nothing covered.
@@ -61,5 +64,8 @@ Image heat_map(const Image& fixed, const Image& reference, int full_scale = 4);
 // Writes `image.pixels` (or `shade`) as PNG through libpng: grey8 scenes as 8-bit grey, others RGB. Writes a
 // temporary file next to `path` and renames it, so a failure leaves nothing half-written.
 void write_png(const std::string& path, const Image& image, bool use_shade = false);
+
+// FNV-1a of `stored` (glint/checksum.hpp): the number firmware prints for the same scene and frame.
+std::uint32_t checksum(const Image& fixed);
 
 }  // namespace glint::sim

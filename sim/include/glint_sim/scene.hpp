@@ -22,7 +22,7 @@ namespace glint::sim {
 
 using Real3 = std::array<double, 3>;
 
-enum class PixelFormat { rgb888, rgb565, grey8 };
+enum class PixelFormat { rgb888, rgb565, grey8, grey4 };
 enum class Shading { flat, gouraud, phong };
 enum class NormalMode { angle, area, face };  // angle- or area-weighted neighbour average, or face normals only
 enum class LightKind { directional, point, spot };
@@ -115,7 +115,12 @@ MeshData uv_sphere(int slices, int stacks, double radius = 1);
 MeshData cube(double size = 1);
 MeshData torus(double major, double minor, int major_segments, int minor_segments);
 MeshData plane(double width, double depth, int segments_x = 1, int segments_z = 1);
-MeshData teapot(int subdivisions = 8);
+// The Utah teapot, tessellated from Newell's Bézier patches read at run time from `patch_file` (a binary
+// Open Inventor file; by default the one of Debian's package inventor-data): segments × segments quads per
+// patch, welded across seams, in [-1, 1]³, no normals. See sim/scene/teapot.cpp. Throws std::invalid_argument
+// for segments < 2, std::runtime_error naming the file when it is missing or not a readable patch file.
+inline constexpr const char* teapot_patches_path = "/usr/share/inventor/data/models/household/teapot.iv";
+MeshData teapot(int segments = 8, const std::string& patch_file = teapot_patches_path);
 MeshData load_obj(const std::string& path);  // throws SceneError naming the file
 
 }  // namespace glint::sim
