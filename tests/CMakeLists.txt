@@ -70,6 +70,13 @@ glint_test(test_scene_file)
 target_link_libraries(test_scene_file PRIVATE glint_scene)
 target_compile_definitions(test_scene_file PRIVATE GLINT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# The frame checksum and the pixel formats, and the host's images in them.
+foreach(t test_checksum test_pixel_format)
+  glint_test(${t})
+  target_link_libraries(${t} PRIVATE glint_render)
+  target_compile_definitions(${t} PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
+endforeach()
+
 # Every public header compiles on its own (and twice: include guards), with the project's warnings.
 file(GLOB_RECURSE GLINT_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/firmware/include
      ${PROJECT_SOURCE_DIR}/firmware/include/glint/*.hpp)
