@@ -3,7 +3,7 @@
 
     oled.py check   --elf IMG.elf --sim glint-sim --scene S.toml --frame K [--expect-differ] [--png OUT.png]
     oled.py shot    --elf IMG.elf --png OUT.png
-    oled.py animate --elf STEP.elf --frames N --png OUT.png [--delay-ms 80]
+    oled.py animate --elf STEP.elf --frames N [--png OUT.png] [--delay-ms 80] [--sim glint-sim --scene S.toml]
 
 The image announces a finished frame over semihosting: "READY ..." (firmware/apps/oled_turntable.cpp with
 GLINT_CAPTURE_FRAME) or "FRAME n" (GLINT_CAPTURE_STEP, which then waits for a character on the semihosting
@@ -13,7 +13,8 @@ QEMU shows the 128x64 panel magnified 4x, level i as grey 0x11*i: a 512x256 PPM.
 check: the dump must equal, pixel for pixel, `glint-sim render SCENE --frame K --raw` (the frame buffer the
 firmware drew, one grey4 level per byte) shown the same way; with --expect-differ it must differ (the test
 that shows the comparison can fail). Either way the frame must not be blank.
-shot: writes the dump as a PNG. animate: N frames as an animated PNG (APNG), one screendump per frame.
+shot: writes the dump as a PNG. animate: N frames as an animated PNG (APNG), one screendump per frame;
+with --sim and --scene, frame n must also equal the host's frame n, every one of them.
 Every QEMU run has a timeout; QEMU is always killed at the end.
 """
 import argparse
@@ -202,6 +203,17 @@ def compare(dump, levels):
     return bad, first
 
 
+def host_levels(sim, scene, frame, tmp):
+    """The host's frame: one grey4 level per byte, 128x64 (glint-sim render --raw)."""
+    raw = os.path.join(tmp, f"host{frame}.raw")
+    subprocess.run([sim, "render", scene, "--frame", str(frame), "--raw", raw], check=True, timeout=60)
+    with open(raw, "rb") as f:
+        levels = f.read()
+    if len(levels) != PANEL_W * PANEL_H or max(levels) > 15:
+        raise RuntimeError(f"host frame: {len(levels)} bytes, max {max(levels)}: not a 128x64 grey4 frame")
+    return levels
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("mode", choices=["check", "shot", "animate"])
@@ -235,15 +247,21 @@ def main():
         if a.png:
             write_png(a.png, dumps, a.delay_ms)
             print(f"wrote {a.png} ({len(dumps)} frame{'s' if len(dumps) > 1 else ''}, {dumps[0][0]}x{dumps[0][1]})")
-        if a.mode != "check":
+        if a.mode == "shot":
             return 0
+        if a.mode == "animate":
+            if not (a.sim and a.scene):
+                return 0
+            failed = 0
+            for n, dump in enumerate(dumps):
+                bad, first = compare(dump, host_levels(a.sim, a.scene, n, tmp))
+                failed += 1 if bad else 0
+                if bad:
+                    print(f"frame {n}: {bad} pixels differ, e.g. {'; '.join(first)}")
+            print(f"{len(dumps) - failed} of {len(dumps)} frames equal glint-sim's, pixel for pixel")
+            return 0 if failed == 0 else 1
 
-        raw = os.path.join(tmp, "host.raw")
-        subprocess.run([a.sim, "render", a.scene, "--frame", str(a.frame), "--raw", raw], check=True, timeout=60)
-        with open(raw, "rb") as f:
-            levels = f.read()
-        if len(levels) != PANEL_W * PANEL_H or max(levels) > 15:
-            raise RuntimeError(f"host frame: {len(levels)} bytes, max {max(levels)}: not a 128x64 grey4 frame")
+        levels = host_levels(a.sim, a.scene, a.frame, tmp)
         lit = sum(1 for v in levels if v != levels[0])
         dark = sum(1 for v in dumps[0][2] if v != dumps[0][2][0])
         if lit == 0 or dark == 0:
