@@ -1,9 +1,9 @@
 // sim/scene/teapot.cpp — the built-in Utah teapot: Newell's bicubic Bézier patches, tessellated.
 //
 // The patch data is not in this repository (no third-party data is): it is read at run time, by default from
-// the file of Debian's package inventor-data (.ci/install-deps installs it), which holds Newell's 32 patches
-// (rim, body, lid, handle, spout, bottom) as single-span NURBS surfaces, y up, spout toward +x; see
-// inventor.cpp for the format.
+// the file of Debian's package inventor-data (.ci/install-deps installs it), which holds Newell's patches, 32
+// with the bottom (rim, body, lid, handle, spout, bottom), as single-span NURBS surfaces, y up, spout toward
+// +x; see inventor.cpp for the format.
 //
 // Conventions
 //   - Each patch becomes segments × segments quads at equal parameter steps (u, v = i / segments), evaluated in
