@@ -3,6 +3,7 @@
 // what the scene uses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "../sim/render/prepare.hpp"
@@ -84,4 +85,68 @@ TEST(Baked, SameSceneSameBytes) {
     sim::BakeOptions opt;
     opt.frames = 2;
     EXPECT_EQ(sim::bake_header(scene, opt), sim::bake_header(sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml"), opt));
+}
+
+namespace {
+
+template <typename Baked, int Band>
+std::vector<std::uint8_t> baked_frame_in_bands(int frame) {
+    constexpr std::size_t row = static_cast<std::size_t>(Baked::width * Baked::format::bytes);
+    std::vector<std::uint8_t> band(row * Band), pixels;
+    std::vector<std::uint16_t> depth(static_cast<std::size_t>(Baked::width * Band));
+    std::vector<VertexScratch> scratch(static_cast<std::size_t>(Baked::max_vertices));
+    int next_row = 0;
+    render_baked_in_bands<Baked, Band>(frame, band.data(), depth.data(), scratch.data(), [&](int first, int rows, const std::uint8_t* p) {
+        EXPECT_EQ(first, next_row);  // in order, top to bottom, each row once
+        next_row = first + rows;
+        pixels.insert(pixels.end(), p, p + row * static_cast<std::size_t>(rows));
+    });
+    EXPECT_EQ(next_row, Baked::height);
+    return pixels;
+}
+
+// The run-time renderer (every feature, a depth buffer, several objects) in bands of `band` rows.
+template <typename Format>
+std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int frame, int band) {
+    sim::RenderOptions opt;
+    opt.frame = frame;
+    const sim::detail::PreparedScene ps = sim::detail::prepare(scene, opt);
+    const std::size_t row = static_cast<std::size_t>(ps.width * Format::bytes);
+    std::vector<std::uint8_t> pixels(row * static_cast<std::size_t>(ps.height));
+    std::uint8_t bg[Format::bytes];
+    Format::store(bg, ps.background);
+    for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = bg[i % Format::bytes];
+    for (int y0 = 0; y0 < ps.height; y0 += band) {
+        const int rows = std::min(band, ps.height - y0);
+        std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * rows), 0xFFFF);
+        const RenderTarget<Format> target{{pixels.data() + row * static_cast<std::size_t>(y0), ps.width, rows, ps.width * Format::bytes},
+                                          depth.data(), y0, ps.height};
+        for (const auto& o : ps.objects) {
+            std::vector<VertexScratch> scratch(o.positions.size());
+            render(o.render_object(), ps.projection, ps.lights, target, scratch.data());
+        }
+    }
+    return pixels;
+}
+
+}  // namespace
+
+// Band rendering (issue 5): a frame drawn in bands of 8, 16 or 24 rows equals the frame drawn whole, byte for byte.
+TEST(Baked, BandsEqualTheWholeFrame) {
+    for (int frame = 0; frame < baked_standard::frame_count; ++frame) {
+        const std::vector<std::uint8_t> whole = baked_frame<baked_standard>(frame);
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 16>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 8>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 24>(frame))) << "frame " << frame;
+    }
+    for (int frame = 0; frame < baked_specular::frame_count; ++frame)
+        EXPECT_EQ(baked_frame<baked_specular>(frame), (baked_frame_in_bands<baked_specular, 16>(frame))) << "frame " << frame;
+}
+
+TEST(Baked, BandsEqualTheWholeFrameForEveryExampleScene) {
+    for (const char* name : {"shading_modes", "coarse_highlight", "coloured_lights", "light_spot", "near_plane", "perspective_correct"}) {
+        const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + name + ".toml");
+        const std::vector<std::uint8_t> whole = runtime_frame<Rgb888>(scene, 1);
+        for (int band : {8, 16, 40}) EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
+    }
 }

@@ -197,6 +197,8 @@ int main(int argc, char** argv) {
     bake->add_option("-o,--output", bake_out, "header to write")->required();
     bake->add_option("--frames", bake_frames, "turntable frames to bake")->check(CLI::Range(1, 3600));
     std::string bake_shading;
+    bool bake_depth = false;
+    bake->add_flag("--depth-buffer", bake_depth, "keep the z-buffer even where the scene needs none (a single convex culled object)");
     bake->add_option("--shading", bake_shading, "override every object's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     bake->add_option("--name", bake_name, "name of the C++ struct")->check([](const std::string& s) {
         bool ok = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
@@ -220,6 +222,7 @@ int main(int argc, char** argv) {
             opt.name = bake_name;
             opt.source = bake_scene;
             if (!bake_shading.empty()) opt.shading = shading_names().at(bake_shading);
+            opt.depth_buffer = bake_depth;
             const std::string text = glint::sim::bake_header(glint::sim::load_scene(bake_scene), opt);
             const std::string tmp = bake_out + ".tmp";
             {

@@ -33,22 +33,29 @@ struct BakedPose {
     NormalMatrix normal_matrix;
 };
 
+namespace detail {
+// Object i of a baked scene in pose f, as render() takes it.
+template <typename Scene>
+constexpr RenderObject baked_object(int i, int f) {
+    const BakedObject& o = Scene::objects[i];
+    const BakedPose& pose = Scene::poses[f][i];
+    RenderObject ro;
+    ro.mesh = o.mesh;
+    ro.model_view = pose.model_view;
+    ro.normal_matrix = pose.normal_matrix;
+    ro.material = &o.material;
+    ro.shading = o.shading;
+    ro.cull_backfaces = o.cull_backfaces;
+    ro.perspective_correct = o.perspective_correct;
+    return ro;
+}
+}  // namespace detail
+
 template <typename Scene>
 constexpr void render_baked(int frame, const RenderTarget<typename Scene::format>& target, VertexScratch* scratch) {
     const int f = frame % Scene::frame_count;
-    for (int i = 0; i < Scene::object_count; ++i) {
-        const BakedObject& o = Scene::objects[i];
-        const BakedPose& pose = Scene::poses[f][i];
-        RenderObject ro;
-        ro.mesh = o.mesh;
-        ro.model_view = pose.model_view;
-        ro.normal_matrix = pose.normal_matrix;
-        ro.material = &o.material;
-        ro.shading = o.shading;
-        ro.cull_backfaces = o.cull_backfaces;
-        ro.perspective_correct = o.perspective_correct;
-        render<Scene::features>(ro, Scene::projection, Scene::lights, target, scratch);
-    }
+    for (int i = 0; i < Scene::object_count; ++i)
+        render<Scene::features>(detail::baked_object<Scene>(i, f), Scene::projection, Scene::lights, target, scratch);
 }
 
 // Fills the frame with the scene's background and the depth buffer with "far".
@@ -80,6 +87,31 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
     }
     if (target.depth != nullptr)
         for (int i = 0; i < f.width * f.height; ++i) target.depth[i] = 0xFFFF;
+}
+
+// Draws frame `frame` in bands of Band rows (a multiple of 8): for each band, its colour and depth rows only
+// (band_pixels: Band rows of the frame's width; band_depth: as many depths, or null without a depth buffer)
+// are cleared and drawn, then handed to sink(first_row, rows, band_pixels) — to a panel, say, while the next
+// band is drawn. The bands together equal the frame drawn whole, byte for byte (raster.hpp). The per-vertex
+// work is done once per frame for a single object; with several objects sharing one scratch it is redone
+// per band. 240 x 240 RGB565 with a z-buffer in bands of 16 rows: 15,360 bytes of colour and depth.
+template <typename Scene, int Band, typename Sink>
+constexpr void render_baked_in_bands(int frame, std::uint8_t* band_pixels, std::uint16_t* band_depth, VertexScratch* scratch,
+                                     Sink&& sink) {
+    static_assert(Band > 0 && Band % detail::anchor_rows == 0, "render_baked_in_bands: Band must be a multiple of 8 rows");
+    constexpr int bytes = Scene::format::bytes;
+    const int f = frame % Scene::frame_count;
+    for (int y0 = 0; y0 < Scene::height; y0 += Band) {
+        const int rows = Scene::height - y0 < Band ? Scene::height - y0 : Band;
+        RenderTarget<typename Scene::format> target{{band_pixels, Scene::width, rows, Scene::width * bytes},
+                                                    Scene::features.depth_test ? band_depth : nullptr, y0, Scene::height};
+        clear_baked<Scene>(target);
+        for (int i = 0; i < Scene::object_count; ++i) {
+            render<Scene::features>(detail::baked_object<Scene>(i, f), Scene::projection, Scene::lights, target, scratch,
+                                    Scene::object_count == 1 && y0 > 0);
+        }
+        sink(y0, rows, static_cast<const std::uint8_t*>(band_pixels));
+    }
 }
 
 }  // namespace glint

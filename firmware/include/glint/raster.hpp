@@ -27,8 +27,9 @@
 //   - Depth: 16-bit, z = 0 at the near plane, 0xFFFF at the far plane; a pixel is drawn when its z is strictly
 //     less than the stored one. A null depth buffer disables the test.
 //   - Bands: only rows [row_begin, row_end) of the window are drawn, and the depth buffer holds those rows
-//     only; a frame drawn band by band equals the frame drawn whole, bit for bit (every value is a function of
-//     the pixel and the triangle, not of where the walk started).
+//     only; a frame drawn in bands whose first rows are multiples of 8 equals the frame drawn whole, bit for
+//     bit (the stepped values restart from exact ones on rows that are multiples of 8, so every value is a
+//     function of the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
 //   - Costs per triangle: one 64-by-32-bit division (the reciprocal) and up to six 32-bit divisions (the
 //     edges); per row two edge steps; per pixel the depth test and one addition per stepped attribute.
@@ -130,6 +131,7 @@ struct EdgeWalker {
 };
 
 inline constexpr int step_bits = 14;
+inline constexpr int anchor_rows = 8;  // see rasterize_in: bands of a multiple of it equal the whole frame
 
 // Whether the 32-bit walk fits: coordinates relative to the bounding box below 2^14 (products below 2^29).
 constexpr bool fits_narrow_walk(const ScreenVertex (&v)[3]) {
@@ -215,15 +217,17 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
 
     // The value at the left edge's pixel, and its change per row for a step of qs and of qs + 1 columns.
     // Each rounded step is within 1.25 units (of 2^-14 raw) while it is below 2^29 units (the qs + 1 step
-    // within 2.5); the walk restarts from the exact values every 512 rows, so rows and columns drift less than
-    // 512 · 2.5 + 4096 · 1.25 units, below half a raw unit. An attribute with steeper steps (a sliver: its whole
-    // range within a pixel or two) takes its exact value on every row instead, and its spans are at most three
-    // pixels long. Which attributes are steep depends on each one's own gradient only, so an attribute's
-    // values (depth above all) do not depend on which others are interpolated with it.
+    // within 2.5). The walk takes the exact values again on every row that is a multiple of anchor_rows (and
+    // at the triangle's first row, the middle vertex and the window's first row), so rows and columns drift
+    // less than anchor_rows · 2.5 + 4096 · 1.25 units, below half a raw unit; and since those rows do not
+    // depend on where the window starts, a frame drawn in bands of a multiple of anchor_rows equals the
+    // frame drawn whole. An attribute with steeper steps (a sliver: its whole range within a pixel or two)
+    // takes its exact value on every row, and its spans are at most three pixels long. Which attributes are
+    // steep depends on each one's own gradient only, so an attribute's values (depth above all) do not depend
+    // on which others are interpolated with it.
     std::uint32_t left[N], inc[2][N];
     bool steep_row[N] = {};
     bool any_steep = false;
-    int countdown = 0;
     auto follow = [&](const EdgeWalker<I>& e) {
         exact(left, 16 * std::int64_t{e.q} + 8, y);
         any_steep = false;
@@ -234,7 +238,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             inc[0][k] = static_cast<std::uint32_t>(s);
             inc[1][k] = inc[0][k] + sx[k];
         }
-        countdown = 512;
     };
     follow(long_left ? long_edge : short_edge);
 
@@ -295,9 +298,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             }
         }
         const EdgeWalker<I>& le = long_left ? long_edge : short_edge;
-        if (--countdown == 0) {
+        if (row % anchor_rows == 0) {
             exact(left, 16 * std::int64_t{le.q} + 8, y);
-            countdown = 512;
         } else if (any_steep) {
             std::uint32_t e[N];
             exact(e, 16 * std::int64_t{le.q} + 8, y);

@@ -42,10 +42,15 @@ struct RenderObject {
     bool perspective_correct = false;
 };
 
+// What is drawn into: the whole frame, or one band of it. A band is rows [row_begin, row_begin +
+// frame.height) of a frame frame_height rows tall; `frame` and `depth` then hold those rows only.
 template <typename Format>
 struct RenderTarget {
     FrameView<Format> frame;
-    std::uint16_t* depth = nullptr;  // width x height, cleared to 0xFFFF by the caller; null: no depth test
+    std::uint16_t* depth = nullptr;  // frame.width x frame.height, cleared to 0xFFFF by the caller; null: no depth test
+    int row_begin = 0;               // bands: the frame row of the first row held (a multiple of 8)
+    int frame_height = 0;            // bands: the whole frame's height (0: frame.height, no band)
+    constexpr int full_height() const { return frame_height > 0 ? frame_height : frame.height; }
 };
 
 // One entry per mesh vertex, supplied by the caller.
@@ -109,9 +114,11 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 // other. The reference renderer walks the same triangles, so both cover the same pixels.
 template <Features F = all_features, typename Fn>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
-                                        bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn) {
-    // Per vertex: view space, and for vertices inside the view volume their screen position, once.
-    for (std::uint32_t i = 0; i < mesh.vertex_count; ++i) {
+                                        bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn,
+                                        bool vertices_ready = false, int row_begin = 0, int row_end = 1 << 20) {
+    // Per vertex: view space, and for vertices inside the view volume their screen position, once (not again
+    // when the caller says scratch already holds them: the later bands of a frame).
+    for (std::uint32_t i = 0; i < mesh.vertex_count && !vertices_ready; ++i) {
         VertexScratch& s = scratch[i];
         s.position = apply(model_view, mesh.positions[i]);
         const ClipVertex c = to_clip(proj, s.position, 0);
@@ -125,6 +132,10 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
         if (inside) {
+            // Wholly above or below the rows being drawn (a band): nothing more to do.
+            const std::int32_t lo = 16 * row_begin - 8, hi = 16 * row_end + 8;
+            const std::int32_t y0 = v[0]->screen.y, y1 = v[1]->screen.y, y2 = v[2]->screen.y;
+            if ((y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo)) continue;
             // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
             // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
             // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
@@ -181,9 +192,11 @@ constexpr void correct_perspective(q2_30 (&l)[3], const std::int64_t (&inv_w)[3]
 }
 
 // Draws one object. F: the features compiled in (features.hpp); Format and MaxLights are deduced.
+//   vertices_ready: scratch already holds this object's vertices for this frame (from drawing an earlier band
+//                   of it): the per-vertex work is not done again.
 template <Features F = all_features, typename Format, int MaxLights>
 constexpr void render(const RenderObject& obj, const Projection& proj, const LightSet<MaxLights>& lights,
-                      const RenderTarget<Format>& target, VertexScratch* scratch) {
+                      const RenderTarget<Format>& target, VertexScratch* scratch, bool vertices_ready = false) {
     static_assert(F.flat || F.gouraud || F.phong, "render: at least one shading algorithm must be compiled in");
     if ((obj.shading == Shading::flat && !F.flat) || (obj.shading == Shading::gouraud && !F.gouraud) ||
         (obj.shading == Shading::phong && !F.phong))
@@ -197,12 +210,31 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     Rgb<u1_15> flat_colour{};
     // With one normal per vertex, Gouraud evaluates the model once per vertex (not per corner).
     const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
-    bool vertex_done = false;
+    bool vertex_done = vertices_ready;
 
+    // The model at every vertex, once per frame: scratch positions are complete once the geometry stage calls
+    // back (or returns, when no triangle of this band needed them: later bands will).
+    auto light_vertices = [&] {
+        if constexpr (F.gouraud) {
+            if (per_vertex && !vertex_done) {
+                vertex_done = true;
+                for (std::uint32_t i = 0; i < mesh.vertex_count; ++i)
+                    scratch[i].colour = illuminate<F>(SurfacePoint<q2_30>{scratch[i].position, apply(obj.normal_matrix, mesh.normals[i])}, eye,
+                                                      mat, lights);
+            }
+        }
+    };
     const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
-    for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.frame.height, scratch,
+    for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.full_height(), scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
-        const RasterWindow window{target.frame.width, 0, target.frame.height};
+        light_vertices();
+        const RasterWindow window{target.frame.width, target.row_begin, target.row_begin + target.frame.height};
+        {  // a triangle wholly above or below the band (or the frame) costs nothing more
+            const std::int32_t lo = 16 * window.row_begin + 8 - 16, hi = 16 * window.row_end + 8;
+            const std::int32_t y0 = sv[0].y, y1 = sv[1].y, y2 = sv[2].y;
+            if ((y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo)) return;
+        }
+        const int band = target.row_begin;
         if constexpr (F.flat) {
             if (obj.shading == Shading::flat) {
                 if (t != shaded) {  // the model once per source triangle, at its centroid
@@ -216,7 +248,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
                 }
                 rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth,
-                                                      [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y), flat_colour); });
+                                                      [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y - band), flat_colour); });
                 return;
             }
         }
@@ -224,12 +256,6 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
                 shaded = t;
                 if (F.gouraud && per_vertex) {
-                    if (!vertex_done) {  // scratch positions are complete once the geometry stage calls back
-                        vertex_done = true;
-                        for (std::uint32_t i = 0; i < mesh.vertex_count; ++i)
-                            scratch[i].colour = illuminate<F>(SurfacePoint<q2_30>{scratch[i].position, apply(obj.normal_matrix, mesh.normals[i])},
-                                                              eye, mat, lights);
-                    }
                     for (std::uint32_t k = 0; k < 3; ++k) corner[k].colour = scratch[mesh.index[3 * t + k]].colour;
                 } else {
                     for (std::uint32_t k = 0; k < 3; ++k) {
@@ -267,7 +293,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (x > 32768u) __builtin_unreachable();
                         return u1_15::from_raw(static_cast<std::uint16_t>(x));
                     };
-                    Format::store(target.frame.at(fr.x, fr.y), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
+                    Format::store(target.frame.at(fr.x, fr.y - band), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
                 });
                 return;
             }
@@ -281,10 +307,11 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     const detail::Corner here = detail::blend_geometry(l, c);
                     colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
                 }
-                Format::store(target.frame.at(fr.x, fr.y), colour);
+                Format::store(target.frame.at(fr.x, fr.y - band), colour);
             });
         }
-    });
+    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height);
+    light_vertices();
 }
 
 }  // namespace glint

@@ -19,6 +19,7 @@ struct BakeOptions {
     std::string name = "baked_scene";   // the C++ struct the header defines
     std::string source;                 // how the header names its scene file (default: scene.source)
     std::optional<Shading> shading;     // override every object's shading
+    bool depth_buffer = false;          // keep the z-buffer even where the scene needs none (for comparisons)
 };
 
 // What the scene uses: light kinds, attenuation, specular models, shading modes, perspective correction, and

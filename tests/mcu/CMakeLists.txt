@@ -1,0 +1,75 @@
+# tests/mcu — the benchmark firmware (firmware/apps/bench.cpp) on QEMU's mps2-an385: exact instructions per
+# frame of the standard scene (sim/scenes/standard.toml; Phong with specular n = 32: standard_specular.toml),
+# for ARMv7-M (Cortex-M3) and ARMv6-M (Cortex-M0+ code, counted on QEMU's M3 core), each frame's checksum
+# equal to the host's. The figures go to the reports (group "mcu") and from there into the README.
+#
+#   mcu.<cpu>.<config>   one benchmark image under -icount; fails on a checksum that differs from the host's
+find_program(GLINT_QEMU_ARM qemu-system-arm REQUIRED)
+find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+include(ExternalProject)
+
+set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
+file(MAKE_DIRECTORY ${baked_dir})
+# name : scene : shading : bake options : label. The standard scene is defined with a 16-bit z-buffer (as the
+# peers draw it); the baker leaves it out for a single convex culled object, which `gouraud_no_z` shows.
+set(configs
+  "flat:standard:flat:--depth-buffer:flat, z-buffer"
+  "gouraud:standard:gouraud:--depth-buffer:Gouraud, z-buffer"
+  "gouraud_no_z:standard:gouraud::Gouraud, no z-buffer (as baked)"
+  "phong:standard_specular:phong:--depth-buffer:Phong + specular n = 32, z-buffer")
+set(frames 2)
+set(bench_scenes "")
+set(headers "")
+foreach(c IN LISTS configs)
+  string(REPLACE ":" ";" f "${c}")
+  list(GET f 0 name)
+  list(GET f 1 scene)
+  list(GET f 2 shading)
+  list(GET f 3 options)
+  separate_arguments(options)
+  add_custom_command(OUTPUT ${baked_dir}/bench_${name}.hpp
+                     COMMAND glint-sim bake ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml -o ${baked_dir}/bench_${name}.hpp
+                             --frames ${frames} --name ${name} --shading ${shading} ${options}
+                     DEPENDS glint-sim ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml
+                     COMMENT "Baking ${scene}.toml (${shading}) for the benchmark")
+  list(APPEND headers ${baked_dir}/bench_${name}.hpp)
+  list(APPEND bench_scenes "${name}=${baked_dir}/bench_${name}.hpp")
+endforeach()
+add_custom_target(mcu_baked ALL DEPENDS ${headers})
+string(REPLACE ";" "|" scene_list "${bench_scenes}")
+
+foreach(cpu cortex-m3 cortex-m0plus)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${cpu})
+  ExternalProject_Add(mcu_bench_${cpu}
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${dir}
+    LIST_SEPARATOR |
+    CMAKE_ARGS --toolchain ${PROJECT_SOURCE_DIR}/cmake/toolchain-arm-none-eabi.cmake -DGLINT_CPU=${cpu} -DCMAKE_BUILD_TYPE=MinSizeRel
+               -DGLINT_BENCH_SCENES=${scene_list} -DGLINT_BENCH_FRAMES=${frames}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS TRUE
+    DEPENDS mcu_baked)
+  set(core_cortex-m3 "Cortex-M3 (ARMv7-M)")
+  set(core_cortex-m0plus "Cortex-M0+ (ARMv6-M)")
+  foreach(c IN LISTS configs)
+    string(REPLACE ":" ";" f "${c}")
+    list(GET f 0 name)
+    list(GET f 1 scene)
+    list(GET f 2 shading)
+    list(GET f 4 label)
+    # The whole frame in RAM, and the same in bands of 16 rows (its checksum taken band by band).
+    foreach(variant "" "_band16")
+      set(what "${label}")
+      if(variant)
+        set(what "${label}, bands of 16")
+      endif()
+      add_test(NAME mcu.${cpu}.${name}${variant}
+               COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mcu_bench.py --qemu ${GLINT_QEMU_ARM}
+                       --elf ${dir}/firmware/apps/bench_${name}${variant}.elf --sim $<TARGET_FILE:glint-sim>
+                       --scene ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml --shading ${shading} --nm ${GLINT_ARM_NM}
+                       --label "${core_${cpu}}, ${what}" --report ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.txt --timeout 300)
+      set_tests_properties(mcu.${cpu}.${name}${variant} PROPERTIES TIMEOUT 400)
+    endforeach()
+  endforeach()
+endforeach()
