@@ -131,13 +131,13 @@ std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int fr
 
 }  // namespace
 
-// Band rendering (issue 5): a frame drawn in bands of 8, 16 or 24 rows equals the frame drawn whole, byte for byte.
+// Band rendering (issue 5): a frame drawn in bands of 16, 32 or 48 rows equals the frame drawn whole, byte for byte.
 TEST(Baked, BandsEqualTheWholeFrame) {
     for (int frame = 0; frame < baked_standard::frame_count; ++frame) {
         const std::vector<std::uint8_t> whole = baked_frame<baked_standard>(frame);
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 16>(frame))) << "frame " << frame;
-        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 8>(frame))) << "frame " << frame;
-        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 24>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 32>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 48>(frame))) << "frame " << frame;
     }
     for (int frame = 0; frame < baked_specular::frame_count; ++frame)
         EXPECT_EQ(baked_frame<baked_specular>(frame), (baked_frame_in_bands<baked_specular, 16>(frame))) << "frame " << frame;
@@ -147,6 +147,6 @@ TEST(Baked, BandsEqualTheWholeFrameForEveryExampleScene) {
     for (const char* name : {"shading_modes", "coarse_highlight", "coloured_lights", "light_spot", "near_plane", "perspective_correct"}) {
         const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + name + ".toml");
         const std::vector<std::uint8_t> whole = runtime_frame<Rgb888>(scene, 1);
-        for (int band : {8, 16, 40}) EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
+        for (int band : {16, 32, 64}) EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
     }
 }

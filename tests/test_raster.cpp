@@ -1,7 +1,10 @@
 // The scanline rasterizer and the geometry stage: coverage by the top-left rule, robustness.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -210,4 +213,30 @@ TEST(Raster, DepthIsMonotoneInViewDepth) {
         EXPECT_EQ(depth_at(0.25), 0);
         EXPECT_EQ(depth_at(50), 0xFFFF);
     }
+}
+
+// The rasterizer's reciprocal (one 32-bit division and two Newton steps) is within 2 of floor(2^63 / an) over
+// the whole range of areas, so its scale() is within a unit of the exact quotient.
+TEST(Raster, ReciprocalIsAccurate) {
+    std::mt19937_64 rng(17);
+    std::uint64_t worst = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const int bits = 1 + static_cast<int>(rng() % 62);
+        const std::uint64_t a = (rng() >> (64 - bits)) | (std::uint64_t{1} << (bits - 1));
+        const detail::Reciprocal r(a);
+        const int b = detail::bit_length(a);
+        const std::uint64_t an = b > 32 ? a >> (b - 32) : a << (32 - b);
+        const std::uint64_t exact = (std::uint64_t{1} << 63) / an;
+        const std::uint64_t want = exact > 0xFFFFFFFFu ? 0xFFFFFFFFu : exact;
+        const std::uint64_t err = r.m > want ? r.m - want : want - r.m;
+        worst = std::max(worst, err);
+        ASSERT_LE(err, 2u) << a;
+        // scale(): g · 2^14 / a for a step-sized g.
+        const auto g = static_cast<std::int64_t>(rng() % (std::uint64_t{1} << 40)) - (std::int64_t{1} << 39);
+        const long double q = static_cast<long double>(g) * 16384.0L / static_cast<long double>(a);
+        if (std::fabs(q) < 1e18L) {
+            ASSERT_LE(std::fabs(static_cast<long double>(r.scale(g, 14)) - q), 1.5L + std::fabs(q) * 1e-9L) << a << " " << g;
+        }
+    }
+    std::printf("reciprocal: worst |m - floor(2^63/an)| = %llu over 200000 divisors\n", static_cast<unsigned long long>(worst));
 }

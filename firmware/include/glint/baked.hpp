@@ -78,18 +78,33 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
         __builtin_memcpy(&w, pattern, 4);
         for (int y = 0; y < f.height; ++y) {
             auto* p = reinterpret_cast<std::uint32_t*>(f.at(0, y));
-            for (int i = 0; i < row / 4; ++i) p[static_cast<std::size_t>(i)] = w;
+            auto* const end = p + row / 4;
+#ifndef __OPTIMIZE_SIZE__
+            for (; end - p >= 8; p += 8)  // eight stores a turn: STM on Cortex-M (not in -Os builds)
+                p[0] = p[1] = p[2] = p[3] = p[4] = p[5] = p[6] = p[7] = w;
+#endif
+            for (; p < end; ++p) *p = w;
         }
     } else {
         for (int y = 0; y < f.height; ++y)
             for (int x = 0; x < f.width; ++x)
                 for (int b = 0; b < bytes; ++b) f.at(x, y)[b] = px[b];
     }
-    if (target.depth != nullptr)
-        for (int i = 0; i < f.width * f.height; ++i) target.depth[i] = 0xFFFF;
+    if (target.depth != nullptr) {
+        const int n = f.width * f.height;
+        int i = 0;
+        if (words && reinterpret_cast<std::uintptr_t>(target.depth) % 4 == 0) {  // two depths per word
+            auto* w = reinterpret_cast<std::uint32_t*>(target.depth);
+#ifndef __OPTIMIZE_SIZE__
+            for (; i + 16 <= n; i += 16, w += 8) w[0] = w[1] = w[2] = w[3] = w[4] = w[5] = w[6] = w[7] = 0xFFFFFFFFu;
+#endif
+            for (; i + 2 <= n; i += 2) *w++ = 0xFFFFFFFFu;
+        }
+        for (; i < n; ++i) target.depth[i] = 0xFFFF;
+    }
 }
 
-// Draws frame `frame` in bands of Band rows (a multiple of 8): for each band, its colour and depth rows only
+// Draws frame `frame` in bands of Band rows (a multiple of 16): for each band, its colour and depth rows only
 // (band_pixels: Band rows of the frame's width; band_depth: as many depths, or null without a depth buffer)
 // are cleared and drawn, then handed to sink(first_row, rows, band_pixels) — to a panel, say, while the next
 // band is drawn. The bands together equal the frame drawn whole, byte for byte (raster.hpp). The per-vertex
@@ -98,7 +113,7 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
 template <typename Scene, int Band, typename Sink>
 constexpr void render_baked_in_bands(int frame, std::uint8_t* band_pixels, std::uint16_t* band_depth, VertexScratch* scratch,
                                      Sink&& sink) {
-    static_assert(Band > 0 && Band % detail::anchor_rows == 0, "render_baked_in_bands: Band must be a multiple of 8 rows");
+    static_assert(Band > 0 && Band % detail::anchor_rows == 0, "render_baked_in_bands: Band must be a multiple of 16 rows");
     constexpr int bytes = Scene::format::bytes;
     const int f = frame % Scene::frame_count;
     for (int y0 = 0; y0 < Scene::height; y0 += Band) {

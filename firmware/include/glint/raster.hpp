@@ -27,8 +27,8 @@
 //   - Depth: 16-bit, z = 0 at the near plane, 0xFFFF at the far plane; a pixel is drawn when its z is strictly
 //     less than the stored one. A null depth buffer disables the test.
 //   - Bands: only rows [row_begin, row_end) of the window are drawn, and the depth buffer holds those rows
-//     only; a frame drawn in bands whose first rows are multiples of 8 equals the frame drawn whole, bit for
-//     bit (the stepped values restart from exact ones on rows that are multiples of 8, so every value is a
+//     only; a frame drawn in bands whose first rows are multiples of 16 equals the frame drawn whole, bit for
+//     bit (the stepped values restart from exact ones on rows that are multiples of 16, so every value is a
 //     function of the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
 //   - Costs per triangle: one 64-by-32-bit division (the reciprocal) and up to six 32-bit divisions (the
@@ -37,6 +37,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "glint/detail/integer.hpp"
 #include "glint/fixed.hpp"
@@ -72,17 +73,24 @@ constexpr I ceil_div(I n, I d) {  // d > 0
     return n >= 0 ? (n + d - 1) / d : -((-n) / d);
 }
 
-// 1/a for 0 < a < 2^62, as m · 2^-shift with m in (2^31, 2^32): one 64-bit division per triangle, then
-// scale() is two 32 x 32 -> 64-bit products (UMULL on Cortex-M3).
+// 1/a for 0 < a < 2^62, as m · 2^-shift with m in (2^31, 2^32), within 2^-30: one 32-bit division and two
+// Newton steps per triangle, then scale() is two 32 x 32 -> 64-bit products (UMULL on Cortex-M3).
 struct Reciprocal {
     std::uint64_t m = 0;
     int shift = 0;
     explicit constexpr Reciprocal(std::uint64_t a) {
         const int b = bit_length(a);  // a in [2^(b-1), 2^b)
         const std::uint64_t an = b > 32 ? a >> (b - 32) : a << (32 - b);  // in [2^31, 2^32)
-        m = (std::uint64_t{1} << 63) / an;
-        if (m > 0xFFFFFFFFu) m = 0xFFFFFFFFu;  // a a power of two: 2^32 - 1 is 2^-32 off
-        shift = 31 + b;                        // 1/a ≈ m / 2^(31 + b)
+        // floor(2^63 / an) to within 2^-30, without a 64-bit division (a library call on Cortex-M): a 32-bit
+        // division for 16 bits, then two Newton steps m += m·(2^63 - an·m) / 2^63.
+        std::uint64_t r = (0xFFFFFFFFu / static_cast<std::uint32_t>(an >> 16)) << 15;
+        for (int i = 0; i < 2; ++i) {
+            const auto e = static_cast<std::int64_t>((std::uint64_t{1} << 63) - an * r);  // |e| < 2^50, then 2^36
+            const std::int64_t c = static_cast<std::int64_t>(r) * (e >> 24) >> 39;
+            r = static_cast<std::uint64_t>(static_cast<std::int64_t>(r) + c);
+        }
+        m = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : r;
+        shift = 31 + b;  // 1/a ≈ m / 2^(31 + b)
     }
     // round(g · 2^bits / a) within one unit, for results below 2^62 in magnitude.
     constexpr std::int64_t scale(std::int64_t g, int bits) const {
@@ -131,7 +139,7 @@ struct EdgeWalker {
 };
 
 inline constexpr int step_bits = 14;
-inline constexpr int anchor_rows = 8;  // see rasterize_in: bands of a multiple of it equal the whole frame
+inline constexpr int anchor_rows = 16;  // see rasterize_in: bands of a multiple of it equal the whole frame
 
 // Whether the 32-bit walk fits: coordinates relative to the bounding box below 2^14 (products below 2^29).
 constexpr bool fits_narrow_walk(const ScreenVertex (&v)[3]) {
@@ -157,11 +165,13 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
 
     // Rows whose centre y satisfies top.y <= y < bot.y, inside the window.
-    std::int64_t row = ceil_div<std::int64_t>(std::int64_t{v[i0].y} - 8, 16);
-    std::int64_t row_end = ceil_div<std::int64_t>(std::int64_t{v[i2].y} - 8, 16);
-    if (row < win.row_begin) row = win.row_begin;
-    if (row_end > win.row_end) row_end = win.row_end;
-    if (row >= row_end) return;
+    std::int64_t first = ceil_div<std::int64_t>(std::int64_t{v[i0].y} - 8, 16);
+    std::int64_t last = ceil_div<std::int64_t>(std::int64_t{v[i2].y} - 8, 16);
+    if (first < win.row_begin) first = win.row_begin;
+    if (last > win.row_end) last = win.row_end;
+    if (first >= last) return;
+    int row = static_cast<int>(first);  // within the window from here on
+    const int row_end = static_cast<int>(last);
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
     const std::int32_t minx = v[0].x < v[1].x ? (v[0].x < v[2].x ? v[0].x : v[2].x) : (v[1].x < v[2].x ? v[1].x : v[2].x);
@@ -169,6 +179,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     ScreenVertex r[3];
     for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy), v[k].z};
     const ScreenVertex &top = r[i0], &mid = r[i1], &bot = r[i2];
+    const I ox_i = static_cast<I>(ox);
 
     const std::int64_t dx20 = std::int64_t{r[2].x} - r[0].x, dy20 = std::int64_t{r[2].y} - r[0].y;
     const std::int64_t dx10 = std::int64_t{r[1].x} - r[0].x, dy10 = std::int64_t{r[1].y} - r[0].y;
@@ -216,10 +227,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     else short_edge.start(mid, bot, y);
 
     // The value at the left edge's pixel, and its change per row for a step of qs and of qs + 1 columns.
-    // Each rounded step is within 1.25 units (of 2^-14 raw) while it is below 2^29 units (the qs + 1 step
-    // within 2.5). The walk takes the exact values again on every row that is a multiple of anchor_rows (and
+    // Each rounded step is within 1.5 units (of 2^-14 raw) while it is below 2^29 units (the qs + 1 step
+    // within 3). The walk takes the exact values again on every row that is a multiple of anchor_rows (and
     // at the triangle's first row, the middle vertex and the window's first row), so rows and columns drift
-    // less than anchor_rows · 2.5 + 4096 · 1.25 units, below half a raw unit; and since those rows do not
+    // less than anchor_rows · 3 + 4096 · 1.5 units, below half a raw unit; and since those rows do not
     // depend on where the window starts, a frame drawn in bands of a multiple of anchor_rows equals the
     // frame drawn whole. An attribute with steeper steps (a sliver: its whole range within a pixel or two)
     // takes its exact value on every row, and its spans are at most three pixels long. Which attributes are
@@ -241,48 +252,57 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     };
     follow(long_left ? long_edge : short_edge);
 
+    // A local copy of the shading functor: what it captures by value can stay in registers across the
+    // pixel stores (which, through uint8_t pointers, may alias anything reached by reference).
+    Shade pixel = shade;
     std::uint16_t* zrow = Depth && depth != nullptr ? depth + (row - win.row_begin) * win.width : nullptr;
-    BasicFragment<Stepped> f{};
+    BasicFragment<Stepped> f;  // filled before each call (l1, l2 only with the weights)
     for (;;) {
-        std::int64_t c0 = std::int64_t{(long_left ? long_edge : short_edge).q} + ox;
-        std::int64_t c1 = std::int64_t{(long_left ? short_edge : long_edge).q} + ox;
-        if (c1 > win.width) c1 = win.width;
+        I c0 = (long_left ? long_edge : short_edge).q + ox_i;  // |x| < 2^20: fits I
+        I c1 = (long_left ? short_edge : long_edge).q + ox_i;
+        if (c1 > win.width) c1 = static_cast<I>(win.width);
         if (c0 < c1 && c1 > 0) {
             std::uint32_t acc[N];
             if (c0 < 0) {  // clipped at the left border: the exact value at column 0
                 c0 = 0;
-                exact(acc, 16 * (0 - ox) + 8, y);
+                exact(acc, 16 * (0 - ox) + 8, std::int64_t{y});
             } else {
 #pragma GCC unroll 8
                 for (std::size_t k = 0; k < N; ++k) acc[k] = left[k];
             }
             I n1 = 0, n2 = 0;
             if constexpr (Weights) {
-                n1 = static_cast<I>(n1_at(16 * (c0 - ox) + 8, y));
-                n2 = static_cast<I>(n2_at(16 * (c0 - ox) + 8, y));
+                n1 = static_cast<I>(n1_at(16 * (std::int64_t{c0} - ox) + 8, y));
+                n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, y));
             }
-            f.y = static_cast<int>(row);
-            for (int c = static_cast<int>(c0); c < static_cast<int>(c1); ++c) {
-                const auto z16 = static_cast<std::uint16_t>((acc[0] + (1u << (step_bits - 1))) >> step_bits);
-                if (!Depth || zrow == nullptr || z16 < zrow[c]) {
-                    if (Depth && zrow != nullptr) zrow[c] = z16;
-                    f.x = c;
-                    f.z = z16;
-                    if constexpr (Weights) {
-                        f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
-                        f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
+            f.y = row;
+            // The span, with the depth test or without (decided once per span, not per pixel).
+            auto span = [&](auto with_depth) {
+                constexpr bool test = decltype(with_depth)::value;
+                for (int c = static_cast<int>(c0); c < static_cast<int>(c1); ++c) {
+                    const auto z16 = static_cast<std::uint16_t>((acc[0] + (1u << (step_bits - 1))) >> step_bits);
+                    if (!test || z16 < zrow[c]) {
+                        if (test) zrow[c] = z16;
+                        f.x = c;
+                        f.z = z16;
+                        if constexpr (Weights) {
+                            f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
+                            f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
+                        }
+#pragma GCC unroll 8
+                        for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = (acc[k] + (1u << (step_bits - 1))) >> step_bits;
+                        pixel(static_cast<const BasicFragment<Stepped>&>(f));
                     }
 #pragma GCC unroll 8
-                    for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = (acc[k] + (1u << (step_bits - 1))) >> step_bits;
-                    shade(static_cast<const BasicFragment<Stepped>&>(f));
+                    for (std::size_t k = 0; k < N; ++k) acc[k] += sx[k];
+                    if constexpr (Weights) {
+                        n1 += static_cast<I>(n1_dx);
+                        n2 += static_cast<I>(n2_dx);
+                    }
                 }
-#pragma GCC unroll 8
-                for (std::size_t k = 0; k < N; ++k) acc[k] += sx[k];
-                if constexpr (Weights) {
-                    n1 += static_cast<I>(n1_dx);
-                    n2 += static_cast<I>(n2_dx);
-                }
-            }
+            };
+            if (Depth && zrow != nullptr) span(std::true_type{});
+            else span(std::false_type{});
         }
         if (++row >= row_end) return;
         y += 16;
@@ -298,7 +318,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             }
         }
         const EdgeWalker<I>& le = long_left ? long_edge : short_edge;
-        if (row % anchor_rows == 0) {
+        if ((row & (anchor_rows - 1)) == 0) {  // rows >= 0: a multiple of anchor_rows (a power of two)
             exact(left, 16 * std::int64_t{le.q} + 8, y);
         } else if (any_steep) {
             std::uint32_t e[N];

@@ -247,8 +247,9 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     const Vec3<q16_16> centroid{mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
                     flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
                 }
-                rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth,
-                                                      [&](const Fragment& fr) { Format::store(target.frame.at(fr.x, fr.y - band), flat_colour); });
+                rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, c = flat_colour](const Fragment& fr) {
+                    Format::store(frame.at(fr.x, fr.y - band), c);
+                });
                 return;
             }
         }
@@ -271,31 +272,33 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             bool identity = true;
             for (int k = 0; k < 3; ++k)
                 for (int j = 0; j < 3; ++j) identity = identity && clip[k]->b[j].raw == (j == k ? q2_30::one().raw : 0);
-            detail::Corner c[3];
-            for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);
-            std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
             const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
-            if (correct) {
-                std::int64_t wmin = clip[0]->w;
-                for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
-                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
-            }
             if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
                 // The lecture's Gouraud: colours stepped along the edges and the scanline.
-                const std::int32_t colours[3][3] = {{c[0].colour.r.raw, c[1].colour.r.raw, c[2].colour.r.raw},
-                                                    {c[0].colour.g.raw, c[1].colour.g.raw, c[2].colour.g.raw},
-                                                    {c[0].colour.b.raw, c[1].colour.b.raw, c[2].colour.b.raw}};
+                std::int32_t colours[3][3];
+                for (int k = 0; k < 3; ++k) {
+                    const Rgb<u1_15> ck = identity ? corner[k].colour : detail::blend_colour(clip[k]->b, corner);
+                    for (int ch = 0; ch < 3; ++ch) colours[ch][k] = ck[static_cast<std::size_t>(ch)].raw;
+                }
                 // The stepped values stay within the corners' range (raster.hpp), and the corners within [0, 1]
                 // (illuminate() saturates): no clamping. Said to the compiler, which drops the pixel format's
                 // clamp; a build with -fsanitize=unreachable checks it.
-                rasterize<3, false, F.wide_triangles, F.depth_test>(sv, colours, window, depth, [&](const BasicFragment<3>& fr) {
+                rasterize<3, false, F.wide_triangles, F.depth_test>(sv, colours, window, depth, [frame = target.frame, band](const BasicFragment<3>& fr) {
                     auto channel = [](std::uint32_t x) {
                         if (x > 32768u) __builtin_unreachable();
                         return u1_15::from_raw(static_cast<std::uint16_t>(x));
                     };
-                    Format::store(target.frame.at(fr.x, fr.y - band), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
+                    Format::store(frame.at(fr.x, fr.y - band), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
                 });
                 return;
+            }
+            detail::Corner c[3];
+            for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);
+            std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
+            if (correct) {
+                std::int64_t wmin = clip[0]->w;
+                for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
+                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
             }
             rasterize<0, true, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [&](const Fragment& fr) {
                 q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
