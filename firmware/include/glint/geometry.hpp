@@ -104,8 +104,14 @@ constexpr std::int64_t plane_distance(const ClipVertex& v, int k, std::int64_t n
     }
 }
 
-// q / r rounded to nearest for r > 0.
+// q / r rounded to nearest for r > 0. In 32 bits when both fit, as they do on screen (the same quotient: one
+// instruction on Cortex-M3 instead of a 64-bit division, a short call instead of a long one on M0).
 constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
+    constexpr std::int64_t lim = std::int64_t{1} << 30;
+    if (q > -lim && q < lim && r < lim) {
+        const auto q32 = static_cast<std::int32_t>(q), r32 = static_cast<std::int32_t>(r);
+        return q32 >= 0 ? (q32 + r32 / 2) / r32 : -((-q32 + r32 / 2) / r32);
+    }
     return q >= 0 ? (q + r / 2) / r : -((-q + r / 2) / r);
 }
 

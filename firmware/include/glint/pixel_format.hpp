@@ -53,8 +53,11 @@ struct Rgb565 {
     }
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         const std::uint16_t v = pack(c);
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-        if (!std::is_constant_evaluated()) {  // one halfword store (ARMv7-M, x86) instead of two byte stores
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && \
+    (defined(__ARM_FEATURE_UNALIGNED) || defined(__x86_64__) || defined(__i386__) || defined(__aarch64__))
+        // One halfword store (ARMv7-M, x86) instead of two byte stores; not on ARMv6-M, which has no unaligned
+        // access (the copy would become a call to memcpy per pixel).
+        if (!std::is_constant_evaluated()) {
             __builtin_memcpy(p, &v, 2);
             return;
         }
