@@ -6,7 +6,8 @@
 //
 // Each iteration draws the next frame of the turntable. The scene is prepared once per frame in advance
 // (the per-frame transforms, as firmware would have them baked or computed); the timed part is exactly what
-// firmware does per frame: clear, transform, clip, rasterize, shade, store pixels.
+// firmware does per frame: clear, transform, clip, rasterize, shade, store pixels. Each mode twice: with every
+// feature compiled in (the run-time path of the host tools) and specialised to the scene's features.
 #include <benchmark/benchmark.h>
 
 #include <cstring>
@@ -21,6 +22,16 @@ namespace {
 
 using namespace glint;
 
+// The features the standard scenes use, as `glint-sim bake` derives them (but keeping the z-buffer the
+// benchmark defines): the same renderer specialised at compile time, as firmware gets it.
+constexpr Features standard_features{.point_lights = false, .spot_lights = false, .attenuation = false, .phong_specular = false,
+                                     .blinn_specular = false, .flat = true, .gouraud = true, .phong = false, .depth_test = true,
+                                     .perspective_correct = false, .clipping = false, .wide_triangles = false};
+constexpr Features specular_features{.point_lights = false, .spot_lights = false, .attenuation = false, .phong_specular = true,
+                                     .blinn_specular = false, .flat = false, .gouraud = false, .phong = true, .depth_test = true,
+                                     .perspective_correct = false, .clipping = false, .wide_triangles = false};
+
+template <Features F = all_features>
 void render_standard(benchmark::State& state, const char* file, sim::Shading shading) {
     const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
     constexpr int frames = 180;  // one full turn
@@ -42,7 +53,7 @@ void render_standard(benchmark::State& state, const char* file, sim::Shading sha
         f = (f + 1) % frames;
         std::memset(frame.data(), 0, frame.size());
         std::fill(depth.begin(), depth.end(), std::uint16_t{0xFFFF});
-        render(ps.objects[0].render_object(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
+        render<F>(ps.objects[0].render_object(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
         benchmark::DoNotOptimize(frame.data());
         benchmark::ClobberMemory();
     }
@@ -50,10 +61,19 @@ void render_standard(benchmark::State& state, const char* file, sim::Shading sha
     state.counters["pixels"] = static_cast<double>(pixels);
 }
 
+void render_specialised(benchmark::State& state, const char* file, sim::Shading shading) {
+    if (shading == sim::Shading::phong) render_standard<specular_features>(state, file, shading);
+    else render_standard<standard_features>(state, file, shading);
+}
+
 }  // namespace
 
 BENCHMARK_CAPTURE(render_standard, flat, "standard.toml", glint::sim::Shading::flat)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render_standard, gouraud, "standard.toml", glint::sim::Shading::gouraud)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render_standard, phong_specular_n32, "standard_specular.toml", glint::sim::Shading::phong)->Unit(benchmark::kMillisecond);
+// Specialised to the scene's features (what a baked scene compiles to).
+BENCHMARK_CAPTURE(render_specialised, flat, "standard.toml", glint::sim::Shading::flat)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render_specialised, gouraud, "standard.toml", glint::sim::Shading::gouraud)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render_specialised, phong_specular_n32, "standard_specular.toml", glint::sim::Shading::phong)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
