@@ -38,11 +38,19 @@ constexpr W round_shift(W v, int s) {
     return s <= 0 ? v : static_cast<W>((v + (static_cast<W>(1) << (s - 1))) >> s);
 }
 
-// Number of significant bits of v (0 for 0), by binary search: a few shifts and compares, no CLZ (ARMv6-M has
-// none, and the builtin would become a call to __clzsi2).
+// Number of significant bits of v (0 for 0). By binary search where the core has no CLZ (ARMv6-M: the builtin
+// would become a call to __clzsi2): a few shifts and compares.
 template <typename U>
 constexpr int bit_length(U v) {
     static_assert(std::is_unsigned_v<U>);
+#if defined(__ARM_FEATURE_CLZ) || defined(__x86_64__) || defined(__i386__) || defined(__aarch64__)
+    // Where the core counts leading zeros in one instruction (ARMv7-M, x86), that is the same number, faster.
+    if (!std::is_constant_evaluated()) {
+        if (v == 0) return 0;
+        if constexpr (sizeof(U) <= sizeof(unsigned)) return 32 - __builtin_clz(static_cast<unsigned>(v));
+        else return 64 - __builtin_clzll(static_cast<unsigned long long>(v));
+    }
+#endif
     int n = 0;
     for (int step = static_cast<int>(4 * sizeof(U)); step > 0; step /= 2) {
         if ((v >> step) != 0) {
