@@ -59,7 +59,8 @@ struct VertexScratch {
     ScreenVertex screen;    // snapped, when `inside`
     std::int64_t w = 0;     // clip-space w
     bool inside = false;    // within the view volume: a triangle of three such vertices needs no clipping
-    Rgb<u1_15> colour;      // Gouraud with per-vertex normals: the model at the vertex, once per frame
+    Rgb<u1_15> colour;      // Gouraud with per-vertex normals: the model at the vertex, once per frame,
+    bool lit = false;       // ... once `lit`
 };
 
 namespace detail {
@@ -123,6 +124,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         s.position = apply(model_view, mesh.positions[i]);
         const ClipVertex c = to_clip(proj, s.position, 0);
         s.w = c.w;
+        s.lit = false;
         s.inside = true;
         for (int k = 0; k < 6 && s.inside; ++k) s.inside = detail::plane_distance(c, k, proj.near.raw, proj.far.raw) >= 0;
         if (s.inside) s.screen = to_screen<F.depth_test>(proj, c, width, height);
@@ -210,24 +212,9 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     Rgb<u1_15> flat_colour{};
     // With one normal per vertex, Gouraud evaluates the model once per vertex (not per corner).
     const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
-    bool vertex_done = vertices_ready;
-
-    // The model at every vertex, once per frame: scratch positions are complete once the geometry stage calls
-    // back (or returns, when no triangle of this band needed them: later bands will).
-    auto light_vertices = [&] {
-        if constexpr (F.gouraud) {
-            if (per_vertex && !vertex_done) {
-                vertex_done = true;
-                for (std::uint32_t i = 0; i < mesh.vertex_count; ++i)
-                    scratch[i].colour = illuminate<F>(SurfacePoint<q2_30>{scratch[i].position, apply(obj.normal_matrix, mesh.normals[i])}, eye,
-                                                      mat, lights);
-            }
-        }
-    };
     const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
     for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.full_height(), scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
-        light_vertices();
         const RasterWindow window{target.frame.width, target.row_begin, target.row_begin + target.frame.height};
         {  // a triangle wholly above or below the band (or the frame) costs nothing more
             const std::int32_t lo = 16 * window.row_begin + 8 - 16, hi = 16 * window.row_end + 8;
@@ -257,7 +244,17 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
                 shaded = t;
                 if (F.gouraud && per_vertex) {
-                    for (std::uint32_t k = 0; k < 3; ++k) corner[k].colour = scratch[mesh.index[3 * t + k]].colour;
+                    // The model at each vertex once per frame, when a triangle drawn first needs it: vertices of
+                    // culled triangles only are never lit.
+                    for (std::uint32_t k = 0; k < 3; ++k) {
+                        const std::uint32_t i = mesh.index[3 * t + k];
+                        VertexScratch& vs = scratch[i];
+                        if (!vs.lit) {
+                            vs.colour = illuminate<F>(SurfacePoint<q2_30>{vs.position, apply(obj.normal_matrix, mesh.normals[i])}, eye, mat, lights);
+                            vs.lit = true;
+                        }
+                        corner[k].colour = vs.colour;
+                    }
                 } else {
                     for (std::uint32_t k = 0; k < 3; ++k) {
                         const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
@@ -314,7 +311,6 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             });
         }
     }, vertices_ready, target.row_begin, target.row_begin + target.frame.height);
-    light_vertices();
 }
 
 }  // namespace glint
