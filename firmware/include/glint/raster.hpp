@@ -17,9 +17,10 @@
 //   - Interpolation is linear in screen space, as in the lecture: stepped along the left edge from row to row,
 //     then along the scanline, one 32-bit addition per attribute per pixel. Stepped values carry 14 fraction
 //     bits below their raw unit (attributes within 0 .. 2^16 raw units: depth, u1_15 colours); a span that
-//     starts clipped at the left border starts from the exact value. The steps are rounded once per
-//     triangle: across an image of up to 4096 x 4096 pixels the drift stays below 0.4 raw units, so a value
-//     rounded to its raw unit stays within its vertices' range (no clamping per pixel). Accumulators are
+//     starts clipped at the left border starts from the exact value, and the walk takes the exact values again
+//     every 16 rows. The steps are rounded once per triangle: across an image up to 4096 pixels wide the
+//     drift stays below 0.4 raw units, so a value rounded to its raw unit stays within its vertices' range
+//     (no clamping per pixel). Accumulators are
 //     unsigned, so the steps wrap without undefined behaviour.
 //   - Weights (for attributes that are not stepped): λ1 = n1/A, λ2 = n2/A in q2_30, where n1, n2 are twice the
 //     sub-triangles' areas (exact integers, stepped per pixel) and A twice the triangle's; one reciprocal per
@@ -31,8 +32,9 @@
 //     bit (the stepped values restart from exact ones on rows that are multiples of 16, so every value is a
 //     function of the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
-//   - Costs per triangle: one 64-by-32-bit division (the reciprocal) and up to six 32-bit divisions (the
-//     edges); per row two edge steps; per pixel the depth test and one addition per stepped attribute.
+//   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps) and up to six 32-bit
+//     divisions (the edges); per row two edge steps and one addition per attribute, every 16th row the
+//     exact values; per pixel the depth test and one addition per stepped attribute.
 #pragma once
 
 #include <cstddef>
