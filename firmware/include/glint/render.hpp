@@ -5,12 +5,17 @@
 //     its normal matrix, and the lights already in view space. Data flows one way: mesh -> transform ->
 //     clip and snap (geometry.hpp) -> rasterize (raster.hpp) -> shade -> pixel format -> frame.
 //   - Flat: the model once per triangle, at its centroid, with the normal of its plane. Gouraud: the model
-//     at each corner, colours interpolated. Phong: normals and positions interpolated, the normal
-//     renormalised and the model evaluated at every pixel, with the per-pixel eye vector.
+//     at each corner (with one normal per vertex: once per vertex and frame, and only for vertices of drawn
+//     triangles), colours interpolated. Phong: normals and positions interpolated, the normal renormalised
+//     and the model evaluated at every pixel, with the per-pixel eye vector.
+//   - Back faces: an unclipped triangle by its snapped screen winding (two 32 x 32-bit products), a clipped
+//     one by its view-space plane (geometry.hpp).
 //   - Interpolation is linear in screen space (the lecture's); with perspective_correct the weights are
 //     corrected by 1/w per pixel (one 64-bit division per pixel).
 //   - Buffers belong to the caller: the frame, the 16-bit depth buffer (may be null: no depth test) and one
-//     scratch entry per mesh vertex. Nothing is allocated.
+//     scratch entry per mesh vertex. Nothing is allocated. A target may be one band of the frame
+//     (RenderTarget::row_begin, frame_height): the later bands of a frame can reuse the scratch
+//     (vertices_ready), and the bands together equal the frame drawn whole.
 //   - Gouraud and Phong need normals in the mesh (normals.hpp estimates them); flat needs none.
 #pragma once
 
