@@ -97,7 +97,9 @@ struct Reciprocal {
     // round(g · 2^bits / a) within one unit, for results below 2^62 in magnitude.
     constexpr std::int64_t scale(std::int64_t g, int bits) const {
         const std::uint64_t u = magnitude(g);
-        const std::uint64_t hi = (u >> 32) * m, lo = (u & 0xFFFFFFFFu) * m;  // u·m = hi·2^32 + lo
+        // u·m = hi·2^32 + lo; most numerators are below 2^32, and then hi costs nothing (ARMv6-M calls a
+        // library routine for each 64-bit product).
+        const std::uint64_t hi = (u >> 32) != 0 ? (u >> 32) * m : 0, lo = (u & 0xFFFFFFFFu) * m;
         const int s = shift - bits;
         std::uint64_t r;
         if (s >= 32) {
@@ -187,8 +189,16 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     const std::int64_t dx10 = std::int64_t{r[1].x} - r[0].x, dy10 = std::int64_t{r[1].y} - r[0].y;
     // Twice the sub-triangle areas n1 (opposite vertex 1), n2 at sub-pixel point (px, py): their change per
     // pixel to the right and per row down.
-    auto n1_at = [&](std::int64_t px, std::int64_t py) { return sign * ((px - r[0].x) * dy20 - dx20 * (py - r[0].y)); };
-    auto n2_at = [&](std::int64_t px, std::int64_t py) { return sign * (dx10 * (py - r[0].y) - (px - r[0].x) * dy10); };
+    // In the narrow walk every point handed to these is within the box (plus a pixel), so the products fit 32
+    // bits (I); the wide walk computes them in 64.
+    auto n1_at = [&](std::int64_t px, std::int64_t py) -> std::int64_t {
+        const I ax = static_cast<I>(px - r[0].x), ay = static_cast<I>(py - r[0].y);
+        return sign * (ax * static_cast<I>(dy20) - static_cast<I>(dx20) * ay);
+    };
+    auto n2_at = [&](std::int64_t px, std::int64_t py) -> std::int64_t {
+        const I ax = static_cast<I>(px - r[0].x), ay = static_cast<I>(py - r[0].y);
+        return sign * (static_cast<I>(dx10) * ay - ax * static_cast<I>(dy10));
+    };
     const std::int64_t n1_dx = sign * 16 * dy20, n2_dx = -sign * 16 * dy10, n1_dy = -sign * 16 * dx20, n2_dy = sign * 16 * dx10;
     const Reciprocal inv_area(static_cast<std::uint64_t>(area));
 
@@ -219,8 +229,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     };
 
     // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it.
-    const bool long_left = (std::int64_t{mid.x} - top.x) * (std::int64_t{bot.y} - top.y) -
-                               (std::int64_t{bot.x} - top.x) * (std::int64_t{mid.y} - top.y) > 0;
+    const bool long_left = (I{mid.x} - I{top.x}) * (I{bot.y} - I{top.y}) - (I{bot.x} - I{top.x}) * (I{mid.y} - I{top.y}) > 0;
     EdgeWalker<I> long_edge, short_edge;
     I y = static_cast<I>(16 * (row - oy) + 8);
     long_edge.start(top, bot, y);

@@ -147,7 +147,10 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
             // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
             const ScreenVertex &a = v[0]->screen, &b = v[1]->screen, &c = v[2]->screen;
-            const std::int64_t area = (std::int64_t{b.x} - a.x) * (std::int64_t{c.y} - a.y) - (std::int64_t{c.x} - a.x) * (std::int64_t{b.y} - a.y);
+            const std::int32_t ux = b.x - a.x, uy = b.y - a.y, wx = c.x - a.x, wy = c.y - a.y;  // |.| < 2^21
+            constexpr std::int32_t lim = 1 << 15;  // on screen: the products fit 32 bits
+            const bool small = ux > -lim && ux < lim && uy > -lim && uy < lim && wx > -lim && wx < lim && wy > -lim && wy < lim;
+            const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
         }
         Vec3<q2_30> face{};
