@@ -18,8 +18,10 @@
 //   - Back faces (seen from the eye, by the view-space winding) are culled when asked (render.hpp): a
 //     triangle that needs no clipping by its snapped screen winding, which in front of the eye is the
 //     view-space one; one that does by its plane: with perspective it faces away when N·P0 >= 0.
-//   - Costs: per vertex two 64-bit divisions for the screen position and one for the depth (render.hpp maps
-//     each vertex once); per triangle a 64-bit cross product for culling. Clipping costs divisions only for
+//   - Costs: per vertex three divisions, 32-bit ones whenever the values allow (on screen they do): two for
+//     the screen position, one for the depth, which is then within 2 of the exact 16-bit value (render.hpp
+//     maps each vertex once); per triangle the screen winding (or, clipped, a 64-bit cross product) for
+//     culling. Clipping costs divisions only for
 //     the edges it cuts.
 #pragma once
 
@@ -163,9 +165,13 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int w
     }
     if (num < 0) num = 0;
     if (num > den) num = den;
-    while (den >= (std::int64_t{1} << 32)) { num >>= 1; den >>= 1; }
-    const std::int64_t q = den > 0 ? (num << 30) / den : 0;
-    s.z = static_cast<std::uint16_t>((q * 65535 + (std::int64_t{1} << 29)) >> 30);
+    if (den <= 0) return s;
+    // round(65535 · num / den) in one 32-bit division: both brought below 2^16 (den to [2^15, 2^16), which
+    // keeps z within 2 of the exact 16-bit value).
+    const int bits = detail::bit_length(static_cast<std::uint64_t>(den));
+    const int sh = bits > 16 ? bits - 16 : 0;
+    const auto n16 = static_cast<std::uint32_t>(num >> sh), d16 = static_cast<std::uint32_t>(den >> sh);
+    s.z = static_cast<std::uint16_t>((n16 * 65535u + d16 / 2) / d16);
     return s;
 }
 
