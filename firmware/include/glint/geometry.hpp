@@ -21,8 +21,7 @@
 //   - Costs: per vertex three divisions, 32-bit ones whenever the values allow (on screen they do): two for
 //     the screen position, one for the depth, which is then within 2 of the exact 16-bit value (render.hpp
 //     maps each vertex once); per triangle the screen winding (or, clipped, a 64-bit cross product) for
-//     culling. Clipping costs divisions only for
-//     the edges it cuts.
+//     culling. Clipping costs divisions only for the edges it cuts.
 #pragma once
 
 #include <cstdint>
