@@ -1,6 +1,9 @@
-// Pixel formats (glint/pixel_format.hpp): Grey4's 16 levels, and the host's grey4 images.
+// Pixel formats (glint/pixel_format.hpp): Grey4's 16 levels, the host's grey4 images, stepping in levels.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <random>
 #include <string>
 
 #include "glint/pixel_format.hpp"
@@ -59,4 +62,34 @@ TEST(Grey4, HostImagesShowLevelITimes0x11) {
         seen[level] = true;
     }
     EXPECT_GE(levels_seen, 10) << "the shading should use most of the 16 greys";
+}
+
+// Stepping in a format's own levels (Gouraud): a colour taken as a stepped value and stored from the
+// accumulator is the format's rounding of that colour, or one level off where the two roundings part (the
+// u1_15 colour itself is already rounded); over many colours almost always the same.
+template <typename Format>
+void stepped_matches_store() {
+    std::mt19937 rng(5);
+    int same = 0, total = 0;
+    for (int i = 0; i < 100000; ++i) {
+        const Rgb<u1_15> c{u1_15::from_raw(static_cast<std::uint16_t>(rng() % 32769)), u1_15::from_raw(static_cast<std::uint16_t>(rng() % 32769)),
+                           u1_15::from_raw(static_cast<std::uint16_t>(rng() % 32769))};
+        std::uint32_t acc[Format::stepped_channels];
+        for (int k = 0; k < Format::stepped_channels; ++k) acc[k] = Format::stepped_value(k, c) << 14;
+        std::uint8_t a[Format::bytes], b[Format::bytes];
+        Format::store_stepped(a, acc);
+        Format::store(b, c);
+        const Rgb<u1_15> la = Format::load(a), lb = Format::load(b);
+        for (std::size_t k = 0; k < 3; ++k) ASSERT_LE(std::abs(int{la[k].raw} - int{lb[k].raw}), 32768 / 15 + 1) << Format::name;
+        same += std::equal(a, a + Format::bytes, b);
+        ++total;
+    }
+    EXPECT_GT(same, total * 99 / 100) << Format::name;
+}
+
+TEST(PixelFormat, SteppedLevelsAgreeWithStore) {
+    stepped_matches_store<Rgb565>();
+    stepped_matches_store<Rgb888>();
+    stepped_matches_store<Grey8>();
+    stepped_matches_store<Grey4>();
 }

@@ -1,4 +1,5 @@
 // The scene drawn by glint's fixed-point core, exactly as firmware would draw it.
+#include <algorithm>
 #include <cstring>
 
 #include "glint/checksum.hpp"
@@ -36,22 +37,6 @@ void with_format(PixelFormat f, Fn&& fn) {
     }
 }
 
-// One pixel in the scene's pixel format: the bytes firmware stores (`stored`, the format's bytes), and
-// those expanded back to 8-bit RGB (what the panel would show).
-void to_display(PixelFormat f, Rgb<u1_15> c, std::uint8_t* stored, std::uint8_t* rgb) {
-    with_format(f, [&](auto format) {
-        using Format = decltype(format);
-        Format::store(stored, c);
-        Rgb888::store(rgb, f == PixelFormat::rgb888 ? c : Format::load(stored));
-    });
-}
-
-int bytes_per_pixel(PixelFormat f) {
-    int n = 0;
-    with_format(f, [&](auto format) { n = decltype(format)::bytes; });
-    return n;
-}
-
 }  // namespace detail
 
 Image render_fixed(const Scene& scene, const RenderOptions& options) {
@@ -68,15 +53,29 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
 
     Image img = blank_image(scene);
     const Rgb<u1_15> bg = ps.background;
-    const auto bytes = static_cast<std::size_t>(detail::bytes_per_pixel(scene.format));
-    img.stored.resize(n * bytes);
     for (std::size_t i = 0; i < n; ++i) {
         const Rgb<u1_15> c = detail::Capture::load(&capture[i * 6]);
         const bool drawn = c.r.raw != 0xFFFF;
         img.covered[i] = drawn ? 1 : 0;
         Rgb888::store(&img.shade[i * 3], drawn ? c : bg);
-        detail::to_display(scene.format, drawn ? c : bg, &img.stored[i * bytes], &img.pixels[i * 3]);
     }
+    // What firmware stores: the scene drawn again into its own pixel format, by the same code (Gouraud steps
+    // colours in the format's levels, pixel_format.hpp), and that shown as 8-bit RGB.
+    detail::with_format(scene.format, [&](auto format) {
+        using Format = decltype(format);
+        const auto bytes = static_cast<std::size_t>(Format::bytes);
+        img.stored.resize(n * bytes);
+        std::uint8_t px[Format::bytes];
+        Format::store(px, bg);
+        for (std::size_t i = 0; i < img.stored.size(); ++i) img.stored[i] = px[i % bytes];
+        std::fill(depth.begin(), depth.end(), std::uint16_t{0xFFFF});
+        RenderTarget<Format> out{{img.stored.data(), w, h, w * Format::bytes}, depth.data()};
+        for (const detail::PreparedObject& o : ps.objects) {
+            std::vector<VertexScratch> scratch(o.positions.size());
+            render(o.render_object(), ps.projection, ps.lights, out, scratch.data());
+        }
+        for (std::size_t i = 0; i < n; ++i) Rgb888::store(&img.pixels[i * 3], Format::load(&img.stored[i * bytes]));
+    });
     return img;
 }
 

@@ -6,6 +6,12 @@
 //     dithering, the panels' wire formats) plug in the same way; the renderer is a template over the format.
 //   - Channels round to nearest: v8 = round(255·c), v5 = round(31·c), v6 = round(63·c). RGB565 is stored
 //     in native byte order in memory (the panel drivers send it big-endian).
+//   - Stepped in the format's own levels (optional; Gouraud uses it): `stepped_channels` (3, or 1 for grey),
+//     `stepped_value(k, c)`, channel k of colour c in 1/256 of a level (at most 2^16), and
+//     `store_stepped(p, acc)` from the rasterizer's accumulators (14 fraction bits below that unit): a level is
+//     (acc + 2^13 + 2^21) >> 22, which is round(round(acc / 2^14) / 256) in one addition and one shift. The
+//     colour is interpolated in level units and rounded once; store() of an interpolated u1_15 colour rounds
+//     twice, so the two can differ by a level where a value falls within 2^-9 of a half.
 //   - Grey uses Rec. 601 luma weights in 8.8 fixed point: (77 r + 150 g + 29 b) / 256. Grey8 stores
 //     round(255·luma); Grey4 stores the level round(15·luma), 0..15, in a byte of its own: the renderer
 //     addresses whole bytes, and packing two pixels per byte (as 16-grey panels such as the SSD0323 take
@@ -29,11 +35,23 @@ constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) {
 constexpr u1_15 expand_channel(std::uint32_t v, std::uint32_t max) {
     return u1_15::from_raw(static_cast<std::uint16_t>((v * 32768u + max / 2) / max));
 }
+// Channel value c (u1_15, at most 1) in 1/256 of the levels 0..max: round(256 · max · c).
+constexpr std::uint32_t stepped_channel(u1_15 c, std::uint32_t max) {
+    const std::uint32_t v = c.raw > 32768u ? 32768u : c.raw;
+    return (v * max + 64u) >> 7;
+}
+// A level from a stepped accumulator (see the conventions).
+constexpr std::uint32_t stepped_level(std::uint32_t acc) { return (acc + (1u << 13) + (1u << 21)) >> 22; }
 }  // namespace detail
 
 struct Rgb888 {
     static constexpr int bytes = 3;
     static constexpr const char* name = "rgb888";
+    static constexpr int stepped_channels = 3;
+    static constexpr std::uint32_t stepped_value(int k, Rgb<u1_15> c) { return detail::stepped_channel(c[static_cast<std::size_t>(k)], 255); }
+    static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
+        for (std::size_t k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(detail::stepped_level(acc[k]));
+    }
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(c.r, 255));
         p[1] = static_cast<std::uint8_t>(detail::quantize_channel(c.g, 255));
@@ -47,12 +65,20 @@ struct Rgb888 {
 struct Rgb565 {
     static constexpr int bytes = 2;
     static constexpr const char* name = "rgb565";
+    static constexpr int stepped_channels = 3;
+    static constexpr std::uint32_t stepped_value(int k, Rgb<u1_15> c) {
+        return detail::stepped_channel(c[static_cast<std::size_t>(k)], k == 1 ? 63 : 31);
+    }
+    static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
+        write(p, static_cast<std::uint16_t>((detail::stepped_level(acc[0]) << 11) | (detail::stepped_level(acc[1]) << 5) |
+                                            detail::stepped_level(acc[2])));
+    }
     static constexpr std::uint16_t pack(Rgb<u1_15> c) {
         return static_cast<std::uint16_t>((detail::quantize_channel(c.r, 31) << 11) |
                                           (detail::quantize_channel(c.g, 63) << 5) | detail::quantize_channel(c.b, 31));
     }
-    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
-        const std::uint16_t v = pack(c);
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) { write(p, pack(c)); }
+    static constexpr void write(std::uint8_t* p, std::uint16_t v) {
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && \
     (defined(__ARM_FEATURE_UNALIGNED) || defined(__x86_64__) || defined(__i386__) || defined(__aarch64__))
         // One halfword store (ARMv7-M, x86) instead of two byte stores; not on ARMv6-M, which has no unaligned
@@ -81,6 +107,16 @@ struct Grey8 {
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(luma(c), 255));
     }
+    // Luma is linear in the colour: it is interpolated itself, in 1/256 of a level of 0..max.
+    static constexpr std::uint32_t stepped_luma(Rgb<u1_15> c, std::uint32_t max) {
+        auto clamp = [](u1_15 x) { return x.raw > 32768u ? 32768u : std::uint32_t{x.raw}; };
+        return ((77u * clamp(c.r) + 150u * clamp(c.g) + 29u * clamp(c.b)) * max + 16384u) >> 15;  // < 2^31
+    }
+    static constexpr int stepped_channels = 1;
+    static constexpr std::uint32_t stepped_value(int, Rgb<u1_15> c) { return stepped_luma(c, 255); }
+    static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[1]) {
+        p[0] = static_cast<std::uint8_t>(detail::stepped_level(acc[0]));
+    }
     static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
         const u1_15 g = detail::expand_channel(p[0], 255);
         return {g, g, g};
@@ -92,6 +128,11 @@ struct Grey4 {
     static constexpr const char* name = "grey4";
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(Grey8::luma(c), 15));
+    }
+    static constexpr int stepped_channels = 1;
+    static constexpr std::uint32_t stepped_value(int, Rgb<u1_15> c) { return Grey8::stepped_luma(c, 15); }
+    static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[1]) {
+        p[0] = static_cast<std::uint8_t>(detail::stepped_level(acc[0]));
     }
     static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
         const u1_15 g = detail::expand_channel(p[0], 15);

@@ -65,6 +65,7 @@ struct BasicFragment {
                                  // when the weights were asked for
     std::uint16_t z;
     std::uint32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, in their own raw units
+    std::uint32_t raw[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];    // ... and as stepped, 14 fraction bits below
 };
 using Fragment = BasicFragment<0>;
 
@@ -301,7 +302,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
                             f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
                         }
 #pragma GCC unroll 8
-                        for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = (acc[k] + (1u << (step_bits - 1))) >> step_bits;
+                        for (std::size_t k = 1; k < N; ++k) {
+                            f.raw[k - 1] = acc[k];
+                            f.value[k - 1] = (acc[k] + (1u << (step_bits - 1))) >> step_bits;
+                        }
                         pixel(static_cast<const BasicFragment<Stepped>&>(f));
                     }
 #pragma GCC unroll 8

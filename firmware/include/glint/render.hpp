@@ -278,6 +278,22 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             for (int k = 0; k < 3; ++k)
                 for (int j = 0; j < 3; ++j) identity = identity && clip[k]->b[j].raw == (j == k ? q2_30::one().raw : 0);
             const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
+            if constexpr (requires { Format::stepped_channels; }) {
+                if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
+                    // The lecture's Gouraud, stepped in the pixel format's own levels (pixel_format.hpp): per
+                    // pixel an addition and a shift per channel.
+                    constexpr int C = Format::stepped_channels;
+                    std::int32_t values[static_cast<std::size_t>(C)][3];
+                    for (int k = 0; k < 3; ++k) {
+                        const Rgb<u1_15> ck = identity ? corner[k].colour : detail::blend_colour(clip[k]->b, corner);
+                        for (int ch = 0; ch < C; ++ch) values[static_cast<std::size_t>(ch)][k] = static_cast<std::int32_t>(Format::stepped_value(ch, ck));
+                    }
+                    rasterize<C, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, [frame = target.frame, band](const BasicFragment<C>& fr) {
+                        Format::store_stepped(frame.at(fr.x, fr.y - band), fr.raw);
+                    });
+                    return;
+                }
+            }
             if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
                 // The lecture's Gouraud: colours stepped along the edges and the scanline.
                 std::int32_t colours[3][3];
