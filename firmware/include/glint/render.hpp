@@ -242,8 +242,14 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     const Vec3<q16_16> centroid{mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
                     flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
                 }
-                rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, c = flat_colour](const Fragment& fr) {
-                    Format::store(frame.at(fr.x, fr.y - band), c);
+                // One colour: its stored bytes once per triangle, copied per pixel.
+                struct Pixel {
+                    std::uint8_t b[Format::bytes];
+                } px{};
+                Format::store(px.b, flat_colour);
+                rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, px](const Fragment& fr) {
+                    std::uint8_t* p = frame.at(fr.x, fr.y - band);
+                    for (std::size_t i = 0; i < sizeof px.b; ++i) p[i] = px.b[i];
                 });
                 return;
             }
