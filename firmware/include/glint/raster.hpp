@@ -64,8 +64,8 @@ struct BasicFragment {
     q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2); only
                                  // when the weights were asked for
     std::uint16_t z;
-    std::uint32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, in their own raw units
-    std::uint32_t raw[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];    // ... and as stepped, 14 fraction bits below
+    std::uint32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, with 14 fraction bits
+                                                                                // below their raw units (round: (v + 2^13) >> 14)
 };
 using Fragment = BasicFragment<0>;
 
@@ -302,10 +302,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
                             f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
                         }
 #pragma GCC unroll 8
-                        for (std::size_t k = 1; k < N; ++k) {
-                            f.raw[k - 1] = acc[k];
-                            f.value[k - 1] = (acc[k] + (1u << (step_bits - 1))) >> step_bits;
-                        }
+                        for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = acc[k];
                         pixel(static_cast<const BasicFragment<Stepped>&>(f));
                     }
 #pragma GCC unroll 8
@@ -353,7 +350,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
 // Walks the pixels of triangle v[0..2] inside the window, in either winding. For each pixel whose depth
 // passes, calls shade(const BasicFragment<Stepped>&) and stores the depth. Degenerate triangles draw nothing.
 //   Stepped: how many extra attributes to interpolate incrementally (values[k][0..2] at the vertices, each
-//            within 0 .. 2^16): the lecture's method, stepped along the edges and the scanline.
+//            within 0 .. 2^16): the lecture's method, stepped along the edges and the scanline; fragments
+//            carry them with 14 fraction bits.
 //   Weights: whether each fragment needs l1, l2 (two products per pixel); without them a pixel costs the
 //            depth test and one 32-bit addition per attribute.
 //   Wide:    whether triangles of 1024 pixels or more across can occur (only with clipping to the guard

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "glint/color.hpp"
 #include "glint/features.hpp"
@@ -81,6 +82,26 @@ struct Corner {
     Vec3<q2_30> normal;     // phong
     Vec3<q16_16> position;  // phong
 };
+
+// How Gouraud steps colours into a pixel format: in the format's own levels when it says how
+// (pixel_format.hpp), else as u1_15 colours handed to its store(). The stepped values stay within the
+// corners' range (raster.hpp), and the corners within [0, 1] (illuminate() saturates): no clamping. Said to
+// the compiler, which drops the format's clamp; a build with -fsanitize=unreachable checks it.
+template <typename Format>
+struct ColourSteps {
+    static constexpr int stepped_channels = 3;
+    static constexpr std::uint32_t stepped_value(int k, Rgb<u1_15> c) { return c[static_cast<std::size_t>(k)].raw; }
+    static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
+        auto channel = [](std::uint32_t a) {
+            const std::uint32_t x = (a + (1u << (step_bits - 1))) >> step_bits;
+            if (x > 32768u) __builtin_unreachable();
+            return u1_15::from_raw(static_cast<std::uint16_t>(x));
+        };
+        Format::store(p, Rgb<u1_15>{channel(acc[0]), channel(acc[1]), channel(acc[2])});
+    }
+};
+template <typename Format>
+using Stepping = std::conditional_t<requires { Format::stepped_channels; }, Format, ColourSteps<Format>>;
 
 template <typename T>
 constexpr T blend_fixed(const q2_30 (&w)[3], T a, T b, T c) {
@@ -284,38 +305,18 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             for (int k = 0; k < 3; ++k)
                 for (int j = 0; j < 3; ++j) identity = identity && clip[k]->b[j].raw == (j == k ? q2_30::one().raw : 0);
             const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
-            if constexpr (requires { Format::stepped_channels; }) {
-                if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
-                    // The lecture's Gouraud, stepped in the pixel format's own levels (pixel_format.hpp): per
-                    // pixel an addition and a shift per channel.
-                    constexpr int C = Format::stepped_channels;
-                    std::int32_t values[static_cast<std::size_t>(C)][3];
-                    for (int k = 0; k < 3; ++k) {
-                        const Rgb<u1_15> ck = identity ? corner[k].colour : detail::blend_colour(clip[k]->b, corner);
-                        for (int ch = 0; ch < C; ++ch) values[static_cast<std::size_t>(ch)][k] = static_cast<std::int32_t>(Format::stepped_value(ch, ck));
-                    }
-                    rasterize<C, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, [frame = target.frame, band](const BasicFragment<C>& fr) {
-                        Format::store_stepped(frame.at(fr.x, fr.y - band), fr.raw);
-                    });
-                    return;
-                }
-            }
             if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
-                // The lecture's Gouraud: colours stepped along the edges and the scanline.
-                std::int32_t colours[3][3];
+                // The lecture's Gouraud: colours stepped along the edges and the scanline, in the pixel format's
+                // own levels where it says how (pixel_format.hpp), else as u1_15 colours.
+                using Steps = detail::Stepping<Format>;
+                constexpr int C = Steps::stepped_channels;
+                std::int32_t values[static_cast<std::size_t>(C)][3];
                 for (int k = 0; k < 3; ++k) {
                     const Rgb<u1_15> ck = identity ? corner[k].colour : detail::blend_colour(clip[k]->b, corner);
-                    for (int ch = 0; ch < 3; ++ch) colours[ch][k] = ck[static_cast<std::size_t>(ch)].raw;
+                    for (int ch = 0; ch < C; ++ch) values[static_cast<std::size_t>(ch)][k] = static_cast<std::int32_t>(Steps::stepped_value(ch, ck));
                 }
-                // The stepped values stay within the corners' range (raster.hpp), and the corners within [0, 1]
-                // (illuminate() saturates): no clamping. Said to the compiler, which drops the pixel format's
-                // clamp; a build with -fsanitize=unreachable checks it.
-                rasterize<3, false, F.wide_triangles, F.depth_test>(sv, colours, window, depth, [frame = target.frame, band](const BasicFragment<3>& fr) {
-                    auto channel = [](std::uint32_t x) {
-                        if (x > 32768u) __builtin_unreachable();
-                        return u1_15::from_raw(static_cast<std::uint16_t>(x));
-                    };
-                    Format::store(frame.at(fr.x, fr.y - band), Rgb<u1_15>{channel(fr.value[0]), channel(fr.value[1]), channel(fr.value[2])});
+                rasterize<C, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, [frame = target.frame, band](const BasicFragment<C>& fr) {
+                    Steps::store_stepped(frame.at(fr.x, fr.y - band), fr.value);
                 });
                 return;
             }
