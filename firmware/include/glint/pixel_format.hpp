@@ -40,8 +40,14 @@ constexpr std::uint32_t stepped_channel(u1_15 c, std::uint32_t max) {
     const std::uint32_t v = c.raw > 32768u ? 32768u : c.raw;
     return (v * max + 64u) >> 7;
 }
-// A level from a stepped accumulator (see the conventions).
-constexpr std::uint32_t stepped_level(std::uint32_t acc) { return (acc + (1u << 13) + (1u << 21)) >> 22; }
+// A level from a stepped accumulator (see the conventions). The rasterizer keeps interpolated values within
+// their corners' range (raster.hpp), so the level never exceeds max: said to the compiler, and checked by the
+// sanitizer build (-fsanitize=unreachable).
+constexpr std::uint32_t stepped_level(std::uint32_t acc, std::uint32_t max) {
+    const std::uint32_t level = (acc + (1u << 13) + (1u << 21)) >> 22;
+    if (level > max) __builtin_unreachable();
+    return level;
+}
 }  // namespace detail
 
 struct Rgb888 {
@@ -50,7 +56,7 @@ struct Rgb888 {
     static constexpr int stepped_channels = 3;
     static constexpr std::uint32_t stepped_value(int k, Rgb<u1_15> c) { return detail::stepped_channel(c[static_cast<std::size_t>(k)], 255); }
     static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
-        for (std::size_t k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(detail::stepped_level(acc[k]));
+        for (std::size_t k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(detail::stepped_level(acc[k], 255));
     }
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(c.r, 255));
@@ -70,8 +76,8 @@ struct Rgb565 {
         return detail::stepped_channel(c[static_cast<std::size_t>(k)], k == 1 ? 63 : 31);
     }
     static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
-        write(p, static_cast<std::uint16_t>((detail::stepped_level(acc[0]) << 11) | (detail::stepped_level(acc[1]) << 5) |
-                                            detail::stepped_level(acc[2])));
+        write(p, static_cast<std::uint16_t>((detail::stepped_level(acc[0], 31) << 11) | (detail::stepped_level(acc[1], 63) << 5) |
+                                            detail::stepped_level(acc[2], 31)));
     }
     static constexpr std::uint16_t pack(Rgb<u1_15> c) {
         return static_cast<std::uint16_t>((detail::quantize_channel(c.r, 31) << 11) |
@@ -115,7 +121,7 @@ struct Grey8 {
     static constexpr int stepped_channels = 1;
     static constexpr std::uint32_t stepped_value(int, Rgb<u1_15> c) { return stepped_luma(c, 255); }
     static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[1]) {
-        p[0] = static_cast<std::uint8_t>(detail::stepped_level(acc[0]));
+        p[0] = static_cast<std::uint8_t>(detail::stepped_level(acc[0], 255));
     }
     static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
         const u1_15 g = detail::expand_channel(p[0], 255);
@@ -132,7 +138,7 @@ struct Grey4 {
     static constexpr int stepped_channels = 1;
     static constexpr std::uint32_t stepped_value(int, Rgb<u1_15> c) { return Grey8::stepped_luma(c, 15); }
     static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[1]) {
-        p[0] = static_cast<std::uint8_t>(detail::stepped_level(acc[0]));
+        p[0] = static_cast<std::uint8_t>(detail::stepped_level(acc[0], 15));
     }
     static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
         const u1_15 g = detail::expand_channel(p[0], 15);
