@@ -150,3 +150,22 @@ TEST(Baked, BandsEqualTheWholeFrameForEveryExampleScene) {
         for (int band : {16, 32, 64}) EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
     }
 }
+
+// bake --shading and --depth-buffer (the benchmark's variants): the feature set follows the override, the
+// header says which options made it, and without them the baker's own choice stands.
+TEST(Baked, OptionsOverrideShadingAndKeepTheDepthBuffer) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml");
+    sim::BakeOptions opt;
+    opt.name = "variant";
+    const std::string plain = sim::bake_header(scene, opt);
+    EXPECT_NE(plain.find(".flat = false, .gouraud = true, .phong = false"), std::string::npos);
+    EXPECT_NE(plain.find(".depth_test = false"), std::string::npos);  // one convex culled object
+    opt.shading = sim::Shading::flat;
+    opt.depth_buffer = true;
+    const std::string h = sim::bake_header(scene, opt);
+    EXPECT_NE(h.find(".flat = true, .gouraud = false, .phong = false"), std::string::npos);
+    EXPECT_NE(h.find(".depth_test = true"), std::string::npos);
+    EXPECT_NE(h.find("--shading flat --depth-buffer"), std::string::npos);
+    EXPECT_NE(h.find("glint::Shading::flat"), std::string::npos);
+    EXPECT_EQ(h.find("glint::Shading::gouraud"), std::string::npos);
+}
