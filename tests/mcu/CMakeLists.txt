@@ -19,6 +19,10 @@ set(configs
   "gouraud_no_z:standard:gouraud::Gouraud, no z-buffer (as baked)"
   "phong:standard_specular:phong:--depth-buffer:Phong + specular n = 32, z-buffer")
 set(frames 2)
+# The header of the README's table; each test writes one row (mcu_bench.py).
+file(WRITE ${GLINT_REPORT_DIR}/mcu.0_header.txt
+     "| core | configuration | drawn as | instructions per frame | each frame | checksum | RAM: colour + depth / image |\n"
+     "|---|---|---|---:|---|---|---|\n")
 set(bench_scenes "")
 set(headers "")
 foreach(c IN LISTS configs)
@@ -60,15 +64,16 @@ foreach(cpu cortex-m3 cortex-m0plus)
     list(GET f 4 label)
     # The whole frame in RAM, and the same in bands of 16 rows (its checksum taken band by band).
     foreach(variant "" "_band16")
-      set(what "${label}")
+      set(kind "whole frame")
       if(variant)
-        set(what "${label}, bands of 16")
+        set(kind "bands of 16 rows")
       endif()
       add_test(NAME mcu.${cpu}.${name}${variant}
                COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mcu_bench.py --qemu ${GLINT_QEMU_ARM}
                        --elf ${dir}/firmware/apps/bench_${name}${variant}.elf --sim $<TARGET_FILE:glint-sim>
                        --scene ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml --shading ${shading} --nm ${GLINT_ARM_NM}
-                       --label "${core_${cpu}}, ${what}" --report ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.txt --timeout 300)
+                       --core "${core_${cpu}}" --config "${label}" --frame-kind "${kind}"
+                       --report ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.txt --timeout 300)
       set_tests_properties(mcu.${cpu}.${name}${variant} PROPERTIES TIMEOUT 400)
     endforeach()
   endforeach()

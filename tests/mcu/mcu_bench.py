@@ -2,11 +2,12 @@
 """Run a benchmark image (firmware/apps/bench.cpp) on QEMU's mps2-an385 with -icount and judge it.
 
     mcu_bench.py --qemu Q --elf IMAGE.elf --sim GLINT_SIM --scene S.toml --shading MODE
-                 --label TEXT --report FILE [--timeout S]
+                 --core TEXT --config TEXT --frame-kind TEXT --report FILE [--nm NM] [--timeout S]
 
 The image prints "frame <f> instructions <n>" per frame and "checksum <f> 0x<hash>" for its last frame. This
 asserts that the checksum equals `glint-sim render S.toml --shading MODE --frame f --checksum` (the host's
-rendering of the same frame, byte for byte), and writes one line to FILE: the instructions per frame.
+rendering of the same frame, byte for byte), and writes to FILE one row of a Markdown table: the instructions
+per frame (mean and each frame), the checksum, the RAM of the frame buffers and of the whole image.
 -icount shift=7: 128 ns of virtual time per instruction; SysTick at 40 ns counts 3.2 ticks per instruction.
 """
 import argparse
@@ -22,7 +23,9 @@ def main() -> int:
     ap.add_argument("--sim", required=True)
     ap.add_argument("--scene", required=True)
     ap.add_argument("--shading", required=True)
-    ap.add_argument("--label", required=True)
+    ap.add_argument("--core", required=True)
+    ap.add_argument("--config", required=True)
+    ap.add_argument("--frame-kind", required=True, help="whole frame | bands of K")
     ap.add_argument("--report", required=True)
     ap.add_argument("--timeout", type=float, default=120)
     ap.add_argument("--nm", help="arm-none-eabi-nm: report the RAM of the frame (colour + depth) and in all")
@@ -52,8 +55,7 @@ def main() -> int:
         print(f"FAIL: device checksum {device}, host {h.group(1) if h else host!r}", file=sys.stderr)
         return 1
     mean = sum(counts) / len(counts)
-    line = (f"{a.label:<56} {mean:>12,.0f} instructions per frame (frames 0-{len(counts) - 1}: "
-            f"{', '.join(f'{c:,}' for c in counts)}); frame {frame} checksum {device} = host")
+    ram = ""
     if a.nm:
         # Sizes of the image's RAM symbols: the colour and depth buffers, and everything in .data and .bss.
         syms = subprocess.run([a.nm, "-C", "-S", a.elf], stdout=subprocess.PIPE, text=True, check=True).stdout.splitlines()
@@ -65,7 +67,10 @@ def main() -> int:
                 total += int(f[1], 16)
                 sizes[f[3]] = int(f[1], 16)
         buffers = sum(v for k, v in sizes.items() if k in ("(anonymous namespace)::frame", "(anonymous namespace)::depth"))
-        line += f"; RAM: colour + depth {buffers:,} B, all {total:,} B"
+        ram = f"{buffers:,} B / {total:,} B"
+    # One row of the README's table (tests/mcu/CMakeLists.txt writes its header).
+    line = (f"| {a.core} | {a.config} | {a.frame_kind} | {mean:,.0f} | {', '.join(f'{c:,}' for c in counts)} | "
+            f"{device} = host | {ram} |")
     print(line)
     with open(a.report, "w") as f:
         f.write(line + "\n")
