@@ -105,9 +105,7 @@ bool never_clips(const std::vector<detail::PreparedScene>& frames) {
     for (const detail::PreparedScene& ps : frames)
         for (const detail::PreparedObject& o : ps.objects)
             for (const auto& p : o.positions) {
-                const ClipVertex c = to_clip(ps.projection, apply(o.model_view, p), 0);
-                for (int k = 0; k < 6; ++k)
-                    if (glint::detail::plane_distance(c, k, ps.projection.near.raw, ps.projection.far.raw) < 0) return false;
+                if (!in_view_volume(ps.projection, clip_point(ps.projection, apply(o.model_view, p)))) return false;
             }
     return true;
 }

@@ -54,12 +54,30 @@ struct ScreenTriangle {
 
 inline constexpr std::int64_t guard_band = 8;
 
+// A view-space point in clip space (q16_16 units), without the weights a clipped vertex carries.
+struct ClipPoint {
+    std::int64_t x = 0, y = 0, w = 0, d = 0;
+};
+
+constexpr ClipPoint clip_point(const Projection& p, const Vec3<q16_16>& v) {
+    const std::int64_t d = -std::int64_t{v.z.raw};
+    return {detail::round_shift(std::int64_t{p.sx.raw} * v.x.raw, 16), detail::round_shift(std::int64_t{p.sy.raw} * v.y.raw, 16),
+            p.perspective ? d : (std::int64_t{1} << 16), d};
+}
+
+// Inside the view volume: between the near and far planes and within the guard band.
+constexpr bool in_view_volume(const Projection& p, const ClipPoint& c) {
+    const std::int64_t g = guard_band * c.w;
+    return c.d >= p.near.raw && c.d <= p.far.raw && c.x <= g && -c.x <= g && c.y <= g && -c.y <= g;
+}
+
 constexpr ClipVertex to_clip(const Projection& p, const Vec3<q16_16>& v, int corner) {
+    const ClipPoint q = clip_point(p, v);
     ClipVertex c;
-    c.x = detail::round_shift(std::int64_t{p.sx.raw} * v.x.raw, 16);
-    c.y = detail::round_shift(std::int64_t{p.sy.raw} * v.y.raw, 16);
-    c.d = -std::int64_t{v.z.raw};
-    c.w = p.perspective ? c.d : (std::int64_t{1} << 16);
+    c.x = q.x;
+    c.y = q.y;
+    c.w = q.w;
+    c.d = q.d;
     c.b[corner] = q2_30::one();
     return c;
 }
@@ -148,7 +166,7 @@ constexpr int clip_triangle(const Projection& p, const ClipVertex (&in)[3], Clip
 
 // Viewport mapping and depth of a vertex inside the view volume (depth 0 without a depth buffer).
 template <bool Depth = true>
-constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int width, int height) {
+constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int width, int height) {
     ScreenVertex s;
     const std::int64_t hw = 8 * std::int64_t{width}, hh = 8 * std::int64_t{height};
     const std::int64_t w = c.w > 0 ? c.w : 1;
@@ -172,6 +190,11 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int w
     const auto n16 = static_cast<std::uint32_t>(num >> sh), d16 = static_cast<std::uint32_t>(den >> sh);
     s.z = static_cast<std::uint16_t>((n16 * 65535u + d16 / 2) / d16);
     return s;
+}
+
+template <bool Depth = true>
+constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int width, int height) {
+    return to_screen<Depth>(p, ClipPoint{c.x, c.y, c.w, c.d}, width, height);
 }
 
 }  // namespace glint

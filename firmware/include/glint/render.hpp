@@ -148,11 +148,10 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
     for (std::uint32_t i = 0; i < mesh.vertex_count && !vertices_ready; ++i) {
         VertexScratch& s = scratch[i];
         s.position = apply(model_view, mesh.positions[i]);
-        const ClipVertex c = to_clip(proj, s.position, 0);
+        const ClipPoint c = clip_point(proj, s.position);
         s.w = c.w;
         s.lit = false;
-        s.inside = true;
-        for (int k = 0; k < 6 && s.inside; ++k) s.inside = detail::plane_distance(c, k, proj.near.raw, proj.far.raw) >= 0;
+        s.inside = in_view_volume(proj, c);
         if (s.inside) s.screen = to_screen<F.depth_test>(proj, c, width, height);
     }
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
