@@ -240,3 +240,28 @@ TEST(Raster, ReciprocalIsAccurate) {
     }
     std::printf("reciprocal: worst |m - floor(2^63/an)| = %llu over 200000 divisors\n", static_cast<unsigned long long>(worst));
 }
+
+// The depth of a vertex comes from one 32-bit division (geometry.hpp): within 4.5 of the exact
+// 65535·far·(d − near) / (d·(far − near)) (perspective) or 65535·(d − near) / (far − near) (orthographic):
+// numerator and denominator truncated to 16 bits (the denominator at least 2^15) move the ratio by at most
+// 2^-14, then the rounding.
+TEST(Raster, VertexDepthIsWithinItsBoundOfExact) {
+    std::mt19937 rng(19);
+    double worst = 0;
+    for (bool persp : {true, false}) {
+        Projection p;
+        p.perspective = persp;
+        p.near = q16_16::from_raw(6554);
+        p.far = q16_16::from_raw(100 << 16);
+        for (int i = 0; i < 100000; ++i) {
+            const auto raw = static_cast<std::int32_t>(p.near.raw + static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(p.far.raw - p.near.raw + 1)));
+            const ClipVertex c = to_clip(p, Vec3<q16_16>{{}, {}, q16_16::from_raw(-raw)}, 0);
+            const double d = raw, n = p.near.raw, f = p.far.raw;
+            const double exact = 65535.0 * (persp ? f * (d - n) / (d * (f - n)) : (d - n) / (f - n));
+            const double err = std::fabs(to_screen(p, c, 100, 100).z - exact);
+            worst = std::max(worst, err);
+            ASSERT_LE(err, 4.5) << raw << (persp ? " perspective" : " orthographic");
+        }
+    }
+    std::printf("vertex depth: worst error %.3f of 65535 over 200000 depths (bound 4.5)\n", worst);
+}

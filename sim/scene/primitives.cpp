@@ -74,6 +74,20 @@ void require_fits(long long vertices, long long triangles, const char* who) {
 
 std::uint32_t u32(long long i) { return static_cast<std::uint32_t>(i); }
 
+// Two triangles per cell of an ni x nj grid of vertices at(i, j) (i < ni, j < nj; at wraps where the grid
+// closes), counter-clockwise when at(i + 1, j) lies counter-clockwise of at(i, j + 1) seen from the front.
+template <typename At>
+void add_grid(MeshData& m, long long ni, long long nj, At at) {
+    m.triangles.reserve(m.triangles.size() + static_cast<std::size_t>(2 * ni * nj));
+    for (long long i = 0; i < ni; ++i) {
+        for (long long j = 0; j < nj; ++j) {
+            const std::uint32_t a = at(i, j), b = at(i + 1, j), c = at(i, j + 1), d = at(i + 1, j + 1);
+            m.triangles.push_back({a, b, c});
+            m.triangles.push_back({b, d, c});
+        }
+    }
+}
+
 }  // namespace
 
 MeshData uv_sphere(int slices, int stacks, double radius) {
@@ -163,15 +177,7 @@ MeshData torus(double major, double minor, int major_segments, int minor_segment
             m.normals.push_back({v.c * u.c, v.s, (v.c * -u.s) + 0.0});
         }
     }
-    auto at = [&](long long i, long long j) { return u32((i % M) * n + (j % n)); };
-    m.triangles.reserve(static_cast<std::size_t>(2 * M * n));
-    for (long long i = 0; i < M; ++i) {
-        for (long long j = 0; j < n; ++j) {
-            const std::uint32_t a = at(i, j), b = at(i + 1, j), c = at(i, j + 1), d = at(i + 1, j + 1);
-            m.triangles.push_back({a, b, c});
-            m.triangles.push_back({b, d, c});
-        }
-    }
+    add_grid(m, M, n, [&](long long i, long long j) { return u32((i % M) * n + (j % n)); });
     return m;
 }
 
@@ -194,15 +200,7 @@ MeshData plane(double width, double depth, int segments_x, int segments_z) {
         }
     }
     m.normals.assign(m.positions.size(), Real3{0, 1, 0});
-    auto at = [&](long long i, long long k) { return u32(k * (sx + 1) + i); };
-    m.triangles.reserve(static_cast<std::size_t>(2 * sx * sz));
-    for (long long k = 0; k < sz; ++k) {
-        for (long long i = 0; i < sx; ++i) {
-            const std::uint32_t a = at(i, k), b = at(i + 1, k), c = at(i, k + 1), d = at(i + 1, k + 1);
-            m.triangles.push_back({a, c, b});
-            m.triangles.push_back({b, c, d});
-        }
-    }
+    add_grid(m, sz, sx, [&](long long k, long long i) { return u32(k * (sx + 1) + i); });
     return m;
 }
 

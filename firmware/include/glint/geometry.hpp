@@ -19,7 +19,7 @@
 //     triangle that needs no clipping by its snapped screen winding, which in front of the eye is the
 //     view-space one; one that does by its plane: with perspective it faces away when N·P0 >= 0.
 //   - Costs: per vertex three divisions, 32-bit ones whenever the values allow (on screen they do): two for
-//     the screen position, one for the depth, which is then within 2 of the exact 16-bit value (render.hpp
+//     the screen position, one for the depth, which is then within 4.5 of the exact 16-bit value (render.hpp
 //     maps each vertex once); per triangle the screen winding (or, clipped, a 64-bit cross product) for
 //     culling. Clipping costs divisions only for the edges it cuts.
 #pragma once
@@ -39,11 +39,16 @@ struct Projection {
     q16_16 near = q16_16::from_raw(1 << 14), far = q16_16::from_raw(100 << 16);
 };
 
-struct ClipVertex {
+// A view-space point in clip space.
+struct ClipPoint {
     std::int64_t x = 0, y = 0;  // clip space, q16_16 units
     std::int64_t w = 0;         // q16_16 units
     std::int64_t d = 0;         // view depth, q16_16 units
-    q2_30 b[3] = {};            // weights of the source triangle's corners
+};
+
+// ... and, as clipping makes it, with its weights of the source triangle's corners.
+struct ClipVertex : ClipPoint {
+    q2_30 b[3] = {};
 };
 
 // A triangle ready for rasterize(): snapped vertices plus their source weights (row k = vertex k).
@@ -54,30 +59,15 @@ struct ScreenTriangle {
 
 inline constexpr std::int64_t guard_band = 8;
 
-// A view-space point in clip space (q16_16 units), without the weights a clipped vertex carries.
-struct ClipPoint {
-    std::int64_t x = 0, y = 0, w = 0, d = 0;
-};
-
 constexpr ClipPoint clip_point(const Projection& p, const Vec3<q16_16>& v) {
     const std::int64_t d = -std::int64_t{v.z.raw};
     return {detail::round_shift(std::int64_t{p.sx.raw} * v.x.raw, 16), detail::round_shift(std::int64_t{p.sy.raw} * v.y.raw, 16),
             p.perspective ? d : (std::int64_t{1} << 16), d};
 }
 
-// Inside the view volume: between the near and far planes and within the guard band.
-constexpr bool in_view_volume(const Projection& p, const ClipPoint& c) {
-    const std::int64_t g = guard_band * c.w;
-    return c.d >= p.near.raw && c.d <= p.far.raw && c.x <= g && -c.x <= g && c.y <= g && -c.y <= g;
-}
-
 constexpr ClipVertex to_clip(const Projection& p, const Vec3<q16_16>& v, int corner) {
-    const ClipPoint q = clip_point(p, v);
     ClipVertex c;
-    c.x = q.x;
-    c.y = q.y;
-    c.w = q.w;
-    c.d = q.d;
+    static_cast<ClipPoint&>(c) = clip_point(p, v);
     c.b[corner] = q2_30::one();
     return c;
 }
@@ -112,7 +102,7 @@ constexpr ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, std::int64_t
 }
 
 // Signed distance to plane k (>= 0 inside).
-constexpr std::int64_t plane_distance(const ClipVertex& v, int k, std::int64_t near, std::int64_t far) {
+constexpr std::int64_t plane_distance(const ClipPoint& v, int k, std::int64_t near, std::int64_t far) {
     switch (k) {
         case 0: return v.d - near;
         case 1: return far - v.d;
@@ -135,6 +125,13 @@ constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
 }
 
 }  // namespace detail
+
+// Inside the view volume: on the inner side of all six planes (near, far, the guard band's four).
+constexpr bool in_view_volume(const Projection& p, const ClipPoint& c) {
+    for (int k = 0; k < 6; ++k)
+        if (detail::plane_distance(c, k, p.near.raw, p.far.raw) < 0) return false;
+    return true;
+}
 
 // Clips a triangle to the view volume; writes the polygon's vertices (at most 9) and returns their count
 // (0 when nothing is left).
@@ -184,17 +181,12 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int wi
     if (num > den) num = den;
     if (den <= 0) return s;
     // round(65535 · num / den) in one 32-bit division: both brought below 2^16 (den to [2^15, 2^16), which
-    // keeps z within 2 of the exact 16-bit value).
+    // moves the ratio by at most 2^-14: z within 4.5 of the exact value, tests/test_raster.cpp).
     const int bits = detail::bit_length(static_cast<std::uint64_t>(den));
     const int sh = bits > 16 ? bits - 16 : 0;
     const auto n16 = static_cast<std::uint32_t>(num >> sh), d16 = static_cast<std::uint32_t>(den >> sh);
     s.z = static_cast<std::uint16_t>((n16 * 65535u + d16 / 2) / d16);
     return s;
-}
-
-template <bool Depth = true>
-constexpr ScreenVertex to_screen(const Projection& p, const ClipVertex& c, int width, int height) {
-    return to_screen<Depth>(p, ClipPoint{c.x, c.y, c.w, c.d}, width, height);
 }
 
 }  // namespace glint

@@ -27,19 +27,15 @@
 namespace glint {
 
 namespace detail {
+// c's raw value clamped to [0, 1] (u1_15 holds up to 2).
+constexpr std::uint32_t unit_raw(u1_15 c) { return c.raw > 32768u ? 32768u : std::uint32_t{c.raw}; }
 // round(c · max) for c in u1_15 clamped to [0, 1].
-constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) {
-    const std::uint32_t v = c.raw > 32768u ? 32768u : c.raw;
-    return (v * max + 16384u) >> 15;
-}
+constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) { return (unit_raw(c) * max + 16384u) >> 15; }
 constexpr u1_15 expand_channel(std::uint32_t v, std::uint32_t max) {
     return u1_15::from_raw(static_cast<std::uint16_t>((v * 32768u + max / 2) / max));
 }
 // Channel value c (u1_15, at most 1) in 1/256 of the levels 0..max: round(256 · max · c).
-constexpr std::uint32_t stepped_channel(u1_15 c, std::uint32_t max) {
-    const std::uint32_t v = c.raw > 32768u ? 32768u : c.raw;
-    return (v * max + 64u) >> 7;
-}
+constexpr std::uint32_t stepped_channel(u1_15 c, std::uint32_t max) { return (unit_raw(c) * max + 64u) >> 7; }
 // A level from a stepped accumulator (see the conventions). The rasterizer keeps interpolated values within
 // their corners' range (raster.hpp), so the level never exceeds max: said to the compiler, and checked by the
 // sanitizer build (-fsanitize=unreachable).
@@ -106,17 +102,19 @@ struct Rgb565 {
 struct Grey8 {
     static constexpr int bytes = 1;
     static constexpr const char* name = "grey8";
+    // 256 · luma in u1_15 raw units: the Rec. 601 weights of the clamped channels.
+    static constexpr std::uint32_t weighted(Rgb<u1_15> c) {
+        return 77u * detail::unit_raw(c.r) + 150u * detail::unit_raw(c.g) + 29u * detail::unit_raw(c.b);
+    }
     static constexpr u1_15 luma(Rgb<u1_15> c) {
-        auto clamp = [](u1_15 x) { return x.raw > 32768u ? 32768u : std::uint32_t{x.raw}; };
-        return u1_15::from_raw(static_cast<std::uint16_t>((77u * clamp(c.r) + 150u * clamp(c.g) + 29u * clamp(c.b) + 128u) >> 8));
+        return u1_15::from_raw(static_cast<std::uint16_t>((weighted(c) + 128u) >> 8));
     }
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(luma(c), 255));
     }
     // Luma is linear in the colour: it is interpolated itself, in 1/256 of a level of 0..max.
     static constexpr std::uint32_t stepped_luma(Rgb<u1_15> c, std::uint32_t max) {
-        auto clamp = [](u1_15 x) { return x.raw > 32768u ? 32768u : std::uint32_t{x.raw}; };
-        return ((77u * clamp(c.r) + 150u * clamp(c.g) + 29u * clamp(c.b)) * max + 16384u) >> 15;  // < 2^31
+        return (weighted(c) * max + 16384u) >> 15;  // < 2^31
     }
     static constexpr int stepped_channels = 1;
     static constexpr std::uint32_t stepped_value(int, Rgb<u1_15> c) { return stepped_luma(c, 255); }

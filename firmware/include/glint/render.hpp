@@ -138,7 +138,9 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 // fn(source_triangle, face_normal, clip, screen), where clip[k] carries vertex k's weights of the source
 // triangle's corners and its w, and face_normal is the unit normal of the triangle's plane (zero unless
 // need_face_normal). A triangle cut by clipping yields several screen triangles, one after the
-// other. The reference renderer walks the same triangles, so both cover the same pixels.
+// other. Only triangles reaching rows [row_begin, row_end) are handed on (a band); vertices_ready: scratch
+// already holds this frame's vertices. The reference renderer walks the same triangles, so both cover the
+// same pixels.
 template <Features F = all_features, typename Fn>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
                                         bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn,
@@ -154,15 +156,17 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         s.inside = in_view_volume(proj, c);
         if (s.inside) s.screen = to_screen<F.depth_test>(proj, c, width, height);
     }
+    // Wholly above or below the rows being drawn (a band): nothing more to do with that triangle.
+    const std::int32_t lo = 16 * row_begin - 8, hi = 16 * row_end + 8;
+    auto outside_rows = [lo, hi](std::int32_t y0, std::int32_t y1, std::int32_t y2) {
+        return (y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo);
+    };
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
         const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
         if (inside) {
-            // Wholly above or below the rows being drawn (a band): nothing more to do.
-            const std::int32_t lo = 16 * row_begin - 8, hi = 16 * row_end + 8;
-            const std::int32_t y0 = v[0]->screen.y, y1 = v[1]->screen.y, y2 = v[2]->screen.y;
-            if ((y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo)) continue;
+            if (outside_rows(v[0]->screen.y, v[1]->screen.y, v[2]->screen.y)) continue;
             // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
             // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
             // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
@@ -206,7 +210,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             const ClipVertex* clip[3] = {&poly[0], &poly[f], &poly[f + 1]};
             ScreenVertex sv[3];
             for (int k = 0; k < 3; ++k) sv[k] = to_screen<F.depth_test>(proj, *clip[k], width, height);
-            fn(t, face, clip, sv);
+            if (!outside_rows(sv[0].y, sv[1].y, sv[2].y)) fn(t, face, clip, sv);
         }
     }
 }
@@ -244,11 +248,6 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.full_height(), scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
         const RasterWindow window{target.frame.width, target.row_begin, target.row_begin + target.frame.height};
-        {  // a triangle wholly above or below the band (or the frame) costs nothing more
-            const std::int32_t lo = 16 * window.row_begin + 8 - 16, hi = 16 * window.row_end + 8;
-            const std::int32_t y0 = sv[0].y, y1 = sv[1].y, y2 = sv[2].y;
-            if ((y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo)) return;
-        }
         const int band = target.row_begin;
         if constexpr (F.flat) {
             if (obj.shading == Shading::flat) {
