@@ -1,7 +1,8 @@
 // firmware/apps/oled_turntable.cpp — a baked scene drawn frame after frame on the lm3s6965evb's OLED.
 //
 // Renders each turntable frame into a Grey4 frame buffer in RAM (one level per byte), then streams it to
-// the SSD0323, which packs it two pixels per byte on the way (lm3s6965evb/ssd0323.hpp). The frame buffer is
+// the SSD0323 through glint's panel driver (glint/panel/ssd0323.hpp packs two pixels per byte on the way)
+// over the board's SSI0 bus (lm3s6965evb/ssi_bus.hpp). The frame buffer is
 // exactly what `glint-sim render --raw` writes for the same scene and frame, so a screendump of the OLED
 // in QEMU can be checked pixel for pixel against the host (tests/qemu).
 //
@@ -17,15 +18,18 @@
 #include GLINT_SCENE_HEADER
 #include "common/semihosting.hpp"
 #include "glint/baked.hpp"
-#include "lm3s6965evb/ssd0323.hpp"
+#include "glint/panel/panels.hpp"
+#include "glint/panel/ssd0323.hpp"
+#include "lm3s6965evb/ssi_bus.hpp"
 
 namespace {
 
 namespace sh = glint::board::semihosting;
 using Scene = GLINT_SCENE;
-using Panel = glint::board::lm3s6965evb::Ssd0323;
+using Bus = glint::board::lm3s6965evb::SsiBus;
+constexpr const glint::panel::PanelSpec& spec = glint::panel::ssd0323_128x64;
 static_assert(std::is_same_v<Scene::format, glint::Grey4>, "the OLED shows 16 greys: bake a scene with format = \"grey4\"");
-static_assert(Scene::width == Panel::width && Scene::height == Panel::height, "the OLED is 128x64: bake a scene of that size");
+static_assert(Scene::width == spec.glass_width && Scene::height == spec.glass_height, "the OLED is 128x64: bake a scene of that size");
 
 std::uint8_t frame[Scene::width * Scene::height];
 std::uint16_t depth[Scene::features.depth_test ? Scene::width * Scene::height : 1];
@@ -34,14 +38,16 @@ glint::VertexScratch scratch[Scene::max_vertices];
 }  // namespace
 
 extern "C" void glint_board_main() {
-    const Panel panel;
-    panel.init();
+    Bus bus;
+    bus.init();
+    const glint::panel::Ssd0323<Bus> panel(spec);
+    panel.init(bus);
     const glint::RenderTarget<glint::Grey4> target{{frame, Scene::width, Scene::height, Scene::width},
                                                    Scene::features.depth_test ? depth : nullptr};
     for (int f = 0;; ++f) {
         glint::clear_baked<Scene>(target);
         glint::render_baked<Scene>(f, target, scratch);
-        panel.draw(target.frame);
+        panel.write(bus, target.frame);
 #ifdef GLINT_CAPTURE_STEP
         sh::write("FRAME ");
         sh::write_unsigned(static_cast<std::uint32_t>(f));

@@ -106,27 +106,38 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
 
 // Draws frame `frame` in bands of Band rows (a multiple of 16): for each band, its colour and depth rows only
 // (band_pixels: Band rows of the frame's width; band_depth: as many depths, or null without a depth buffer)
-// are cleared and drawn, then handed to sink(first_row, rows, band_pixels) — to a panel, say, while the next
-// band is drawn. The bands together equal the frame drawn whole, byte for byte (raster.hpp). The per-vertex
-// work is done once per frame for a single object; with several objects sharing one scratch it is redone
-// per band. 240 x 240 RGB565 with a z-buffer in bands of 16 rows: 15,360 bytes of colour and depth.
+// are cleared and drawn, then handed to sink(first_row, rows, band_pixels) — to a panel, say. With two band
+// buffers (the second overload) the bands alternate between them, so the sink may still be sending one
+// (a DMA transfer, glint/panel/stream.hpp) while the next is drawn into the other. The bands together equal
+// the frame drawn whole, byte for byte (raster.hpp). The per-vertex work is done once per frame for a
+// single object; with several objects sharing one scratch it is redone per band. 240 x 240 RGB565 with a
+// z-buffer in bands of 16 rows: 15,360 bytes of colour and depth (and 7,680 more for a second colour band).
 template <typename Scene, int Band, typename Sink>
-constexpr void render_baked_in_bands(int frame, std::uint8_t* band_pixels, std::uint16_t* band_depth, VertexScratch* scratch,
-                                     Sink&& sink) {
+constexpr void render_baked_in_bands(int frame, std::uint8_t* const (&band_pixels)[2], std::uint16_t* band_depth,
+                                     VertexScratch* scratch, Sink&& sink) {
     static_assert(Band > 0 && Band % detail::anchor_rows == 0, "render_baked_in_bands: Band must be a multiple of 16 rows");
     constexpr int bytes = Scene::format::bytes;
     const int f = frame % Scene::frame_count;
+    int which = 0;
     for (int y0 = 0; y0 < Scene::height; y0 += Band) {
         const int rows = Scene::height - y0 < Band ? Scene::height - y0 : Band;
-        RenderTarget<typename Scene::format> target{{band_pixels, Scene::width, rows, Scene::width * bytes},
+        std::uint8_t* const pixels = band_pixels[which];
+        if (band_pixels[1] != nullptr) which ^= 1;
+        RenderTarget<typename Scene::format> target{{pixels, Scene::width, rows, Scene::width * bytes},
                                                     Scene::features.depth_test ? band_depth : nullptr, y0, Scene::height};
         clear_baked<Scene>(target);
         for (int i = 0; i < Scene::object_count; ++i) {
             render<Scene::features>(detail::baked_object<Scene>(i, f), Scene::projection, Scene::lights, target, scratch,
                                     Scene::object_count == 1 && y0 > 0);
         }
-        sink(y0, rows, static_cast<const std::uint8_t*>(band_pixels));
+        sink(y0, rows, static_cast<const std::uint8_t*>(pixels));
     }
+}
+template <typename Scene, int Band, typename Sink>
+constexpr void render_baked_in_bands(int frame, std::uint8_t* band_pixels, std::uint16_t* band_depth, VertexScratch* scratch,
+                                     Sink&& sink) {
+    std::uint8_t* const buffers[2] = {band_pixels, nullptr};
+    render_baked_in_bands<Scene, Band>(frame, buffers, band_depth, scratch, static_cast<Sink&&>(sink));
 }
 
 }  // namespace glint

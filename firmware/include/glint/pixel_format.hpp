@@ -5,7 +5,8 @@
 //     `load(const std::uint8_t*) -> Rgb<u1_15>` (for tests and tools). Later formats (4-bit grey, 1-bit with
 //     dithering, the panels' wire formats) plug in the same way; the renderer is a template over the format.
 //   - Channels round to nearest: v8 = round(255·c), v5 = round(31·c), v6 = round(63·c). RGB565 is stored
-//     in native byte order in memory (the panel drivers send it big-endian).
+//     in native byte order in memory (the panel drivers send it big-endian); Rgb565Be stores the wire's
+//     big-endian order, for frames and bands sent as they are.
 //   - Stepped in the format's own levels (optional; Gouraud uses it): `stepped_channels` (3, or 1 for grey),
 //     `stepped_value(k, c)`, channel k of colour c in 1/256 of a level (at most 2^16), and
 //     `store_stepped(p, acc)` from the rasterizer's accumulators (14 fraction bits below that unit): a level is
@@ -96,6 +97,25 @@ struct Rgb565 {
     static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
         const std::uint32_t v = p[0] | (std::uint32_t{p[1]} << 8);
         return {detail::expand_channel(v >> 11, 31), detail::expand_channel((v >> 5) & 63, 63), detail::expand_channel(v & 31, 31)};
+    }
+};
+
+// RGB565 stored as the panels take it: big-endian, high byte first (the MIPI-DCS and SSD1351 wire format).
+// A frame or band in this format goes to the bus without a copy (panel/encode.hpp); the byte swap costs one
+// REV16 per pixel on Cortex-M.
+struct Rgb565Be : Rgb565 {
+    static constexpr const char* name = "rgb565be";
+    static constexpr void write(std::uint8_t* p, std::uint16_t v) {
+        Rgb565::write(p, static_cast<std::uint16_t>((v << 8) | (v >> 8)));
+    }
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) { write(p, pack(c)); }
+    static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
+        write(p, static_cast<std::uint16_t>((detail::stepped_level(acc[0], 31) << 11) | (detail::stepped_level(acc[1], 63) << 5) |
+                                            detail::stepped_level(acc[2], 31)));
+    }
+    static constexpr Rgb<u1_15> load(const std::uint8_t* p) {
+        const std::uint8_t swapped[2] = {p[1], p[0]};
+        return Rgb565::load(swapped);
     }
 };
 
