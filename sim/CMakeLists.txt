@@ -32,3 +32,21 @@ glint_warnings(glint_render)
 add_executable(glint-sim tools/glint_sim.cpp)
 target_link_libraries(glint-sim PRIVATE glint_render CLI11::CLI11 tomlplusplus::tomlplusplus)
 glint_warnings(glint-sim)
+
+# Panel emulators: what a panel's glass shows, rebuilt from a driver's bytes (the simulator's Bus).
+add_library(glint_panel_sim STATIC panel/emulator.cpp panel/dcs.cpp panel/ssd1351.cpp panel/ssd1306.cpp panel/ssd0323.cpp)
+target_include_directories(glint_panel_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(glint_panel_sim PUBLIC glint::core)
+glint_warnings(glint_panel_sim)
+
+# A scene on a panel: rendered in the panel's format, sent through glint's driver, shown by the emulator.
+add_library(glint_panel STATIC panel/glass.cpp)
+target_link_libraries(glint_panel PUBLIC glint_panel_sim glint_render)
+glint_warnings(glint_panel)
+target_link_libraries(glint-sim PRIVATE glint_panel)
+target_sources(glint-sim PRIVATE tools/panel_gallery.cpp)
+
+# glint-sim view: a live window showing a scene on an emulated panel (SDL2, software renderer).
+find_package(SDL2 CONFIG REQUIRED)
+target_sources(glint-sim PRIVATE tools/view.cpp)
+target_link_libraries(glint-sim PRIVATE SDL2::SDL2)

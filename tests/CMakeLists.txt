@@ -103,3 +103,16 @@ if(GLINT_CROSS_CHECK)
     add_subdirectory(mcu)
   endif()
 endif()
+
+# 1-bit dithering for monochrome panels (glint/panel/dither.hpp).
+glint_test(test_dither)
+
+# Panel drivers x emulators: round trips, rotations, partial updates, band streaming (the baked standard scene).
+glint_test(test_panels ${baked_dir}/baked_standard.hpp)
+target_include_directories(test_panels PRIVATE ${baked_dir})
+target_link_libraries(test_panels PRIVATE glint_panel)
+target_compile_definitions(test_panels PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
+
+# Panel emulators: hand-written byte streams per controller family.
+glint_test(test_panel_emulator)
+target_link_libraries(test_panel_emulator PRIVATE glint_panel_sim)

@@ -5,6 +5,7 @@
 #   oled_turntable_lm3s6965evb    a baked 128x64 grey4 scene, frame after frame on the board's SSD0323 OLED;
 #   oled_turntable_capture        the same, stopping after frame GLINT_CAPTURE_FRAME with "READY" (the QEMU test);
 #   oled_turntable_step           the same, waiting for a key after every frame (the animated capture)
+#   oled_bands_capture            the capture, drawn in bands of 16 rows streamed to the panel (glint/panel/stream.hpp)
 #   checksum_microbit             frame GLINT_CHECKSUM_FRAME of a baked scene; prints its checksum (glint/checksum.hpp), exits
 #
 # The scene apps need their baked header in GLINT_APP_SCENES, name=header pairs as `glint-sim bake --name`
@@ -32,6 +33,8 @@ if(fits AND scene_oled_turntable)
   glint_board_image(TARGET oled_turntable_lm3s6965evb BOARD lm3s6965evb ${oled})
   glint_board_image(TARGET oled_turntable_capture BOARD lm3s6965evb ${oled} DEFINITIONS GLINT_CAPTURE_FRAME=${GLINT_CAPTURE_FRAME})
   glint_board_image(TARGET oled_turntable_step BOARD lm3s6965evb ${oled} DEFINITIONS GLINT_CAPTURE_STEP=1)
+  glint_board_image(TARGET oled_bands_capture BOARD lm3s6965evb ${oled}
+                    DEFINITIONS GLINT_CAPTURE_FRAME=${GLINT_CAPTURE_FRAME} GLINT_BAND_ROWS=16)
 endif()
 
 glint_board_fits(microbit fits)

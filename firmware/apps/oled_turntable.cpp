@@ -11,7 +11,10 @@
 //                           so a test can take the screendump; without it the turntable runs for ever.
 //   GLINT_CAPTURE_STEP=1    after every frame: print "FRAME n" and wait for a character on the semihosting
 //                           console (SYS_READC) before the next, so a script can dump each frame in turn.
-// Both need QEMU's -semihosting-config enable=on; the plain demo makes no semihosting call.
+//   GLINT_BAND_ROWS=K       render in bands of K rows (a multiple of 16) into two alternating band buffers,
+//                           each band sent while the next is drawn (glint/panel/stream.hpp): RAM for two
+//                           bands instead of a frame; the panel shows the same picture.
+// The capture modes need QEMU's -semihosting-config enable=on; the plain demo makes no semihosting call.
 #include <cstdint>
 #include <type_traits>
 
@@ -20,6 +23,7 @@
 #include "glint/baked.hpp"
 #include "glint/panel/panels.hpp"
 #include "glint/panel/ssd0323.hpp"
+#include "glint/panel/stream.hpp"
 #include "lm3s6965evb/ssi_bus.hpp"
 
 namespace {
@@ -31,8 +35,14 @@ constexpr const glint::panel::PanelSpec& spec = glint::panel::ssd0323_128x64;
 static_assert(std::is_same_v<Scene::format, glint::Grey4>, "the OLED shows 16 greys: bake a scene with format = \"grey4\"");
 static_assert(Scene::width == spec.glass_width && Scene::height == spec.glass_height, "the OLED is 128x64: bake a scene of that size");
 
+#ifdef GLINT_BAND_ROWS
+constexpr int band_rows = GLINT_BAND_ROWS;
+std::uint8_t bands[2][Scene::width * band_rows];
+std::uint16_t depth[Scene::features.depth_test ? Scene::width * band_rows : 1];
+#else
 std::uint8_t frame[Scene::width * Scene::height];
 std::uint16_t depth[Scene::features.depth_test ? Scene::width * Scene::height : 1];
+#endif
 glint::VertexScratch scratch[Scene::max_vertices];
 
 }  // namespace
@@ -42,12 +52,20 @@ extern "C" void glint_board_main() {
     bus.init();
     const glint::panel::Ssd0323<Bus> panel(spec);
     panel.init(bus);
+#ifdef GLINT_BAND_ROWS
+    std::uint8_t* const band_buffers[2] = {bands[0], bands[1]};
+#else
     const glint::RenderTarget<glint::Grey4> target{{frame, Scene::width, Scene::height, Scene::width},
                                                    Scene::features.depth_test ? depth : nullptr};
+#endif
     for (int f = 0;; ++f) {
+#ifdef GLINT_BAND_ROWS
+        glint::panel::stream_baked<Scene, band_rows>(panel, bus, f, band_buffers, depth, scratch);
+#else
         glint::clear_baked<Scene>(target);
         glint::render_baked<Scene>(f, target, scratch);
         panel.write(bus, target.frame);
+#endif
 #ifdef GLINT_CAPTURE_STEP
         sh::write("FRAME ");
         sh::write_unsigned(static_cast<std::uint32_t>(f));

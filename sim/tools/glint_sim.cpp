@@ -15,8 +15,12 @@
 #include <vector>
 
 #include "glint_sim/bake.hpp"
+#include "glint_sim/panel.hpp"
+#include "glint_sim/panel_emulator.hpp"
 #include "glint_sim/render.hpp"
 #include "glint_sim/scene.hpp"
+#include "panel_gallery.hpp"
+#include "view.hpp"
 
 namespace {
 
@@ -59,6 +63,47 @@ int run_render(const std::string& scene_path, const std::string& out, bool refer
         std::filesystem::rename(tmp, frame_out.raw);
     }
     if (frame_out.checksum) std::printf("%s: frame %d: checksum 0x%08x\n", scene_path.c_str(), frame, checksum(fixed));
+    return 0;
+}
+
+// `render --panel`: the scene at the panel's size and format, through its driver into its emulator; the PNG
+// is what the glass shows. Prints the bytes the bus carried and the frame rate they allow at the rated clock.
+struct PanelChoice {
+    std::string name;
+    int rotation = 0;
+    std::string dither = "diffusion";
+};
+
+int run_render_panel(const std::string& scene_path, const std::string& out, const std::string& shading, int frame, const PanelChoice& choice) {
+    using namespace glint::sim;
+    const glint::panel::PanelSpec* spec = find_panel(choice.name);
+    if (spec == nullptr) {
+        std::string names;
+        for (const std::string& n : panel_names()) names += " " + n;
+        std::fprintf(stderr, "glint-sim render: unknown panel \"%s\" (panels:%s)\n", choice.name.c_str(), names.c_str());
+        return 2;
+    }
+    const Scene scene = load_scene(scene_path);
+    RenderOptions opt;
+    opt.frame = frame;
+    if (!shading.empty()) opt.shading = shading_names().at(shading);
+    PanelOptions po;
+    po.rotation = static_cast<glint::panel::Rotation>(choice.rotation / 90);
+    po.dither = choice.dither == "threshold" ? glint::panel::Dither::threshold
+                : choice.dither == "bayer"   ? glint::panel::Dither::bayer
+                                             : glint::panel::Dither::diffusion;
+    PanelFrame f = render_for_panel(scene, *spec, po, opt);
+    const std::unique_ptr<PanelEmulator> emu = PanelEmulator::make(*spec);
+    init_panel(*emu, *spec, po.rotation);
+    const PanelEmulator::Stats init = emu->stats();
+    send_frame(*emu, f);
+    emu->finish();
+    const std::uint64_t bytes = emu->stats().command_bytes + emu->stats().data_bytes - init.command_bytes - init.data_bytes;
+    if (!out.empty()) write_png(out, glass_image(*spec, emu->glass()));
+    std::printf("%s: %s at %d degrees: %llu bytes a frame (%u of them pixels), %.1f frames/s at the rated %.2f MHz\n", scene_path.c_str(),
+                spec->name, choice.rotation, static_cast<unsigned long long>(bytes),
+                glint::panel::wire_bytes(glint::panel::wire_of(spec->controller), f.width, f.height),
+                static_cast<double>(spec->max_spi_hz) / (8.0 * static_cast<double>(bytes)), spec->max_spi_hz / 1e6);
     return 0;
 }
 
@@ -184,11 +229,28 @@ int main(int argc, char** argv) {
     render->add_flag("--checksum", frame_out.checksum,
                      "print the FNV-1a checksum of the frame as firmware stores it (glint/checksum.hpp), for comparison with a device");
     render->add_option("--raw", frame_out.raw, "write the frame as firmware stores it: the format's bytes per pixel, row-major, no header");
+    PanelChoice panel;
+    auto* panel_opt = render->add_option("--panel", panel.name,
+                                         "show the scene on a panel: rendered at its size and format, sent through glint's driver "
+                                         "into its emulator; -o writes what the glass shows");
+    render->add_option("--rotation", panel.rotation, "with --panel: 0, 90, 180 or 270 degrees counter-clockwise")
+        ->check(CLI::IsMember({0, 90, 180, 270}))
+        ->needs(panel_opt);
+    render->add_option("--dither", panel.dither, "with --panel, for one-bit panels: threshold, bayer or diffusion (Floyd-Steinberg)")
+        ->check(CLI::IsMember({"threshold", "bayer", "diffusion"}))
+        ->needs(panel_opt);
 
     std::string manifest, gallery_out = "docs/gallery";
     CLI::App* gallery = app.add_subcommand("gallery", "render every entry of a gallery manifest with both renderers, and a Markdown page");
     gallery->add_option("manifest", manifest, "gallery manifest (TOML), e.g. sim/scenes/gallery.toml")->required();
     gallery->add_option("-o,--output", gallery_out, "directory for the PNGs and README.md");
+
+    std::string panels_scene, panels_out = "docs/panels";
+    int panels_frame = 0;
+    CLI::App* panels = app.add_subcommand("panels", "show a scene on every panel glint drives (driver -> emulator), PNGs and a Markdown page");
+    panels->add_option("scene", panels_scene, "scene file (TOML)")->required();
+    panels->add_option("-o,--output", panels_out, "directory for the PNGs and README.md");
+    panels->add_option("--frame", panels_frame, "turntable frame")->check(CLI::Range(0, 1000000));
 
     std::string bake_scene, bake_out, bake_name = "baked_scene";
     int bake_frames = 1;
@@ -206,16 +268,37 @@ int main(int argc, char** argv) {
         return ok ? std::string() : std::string("must be a C++ identifier");
     });
 
+    // view: options are checked by run_view (exit code 2 with a message), not by CLI11.
+    glint::sim::ViewOptions view_opt;
+    CLI::App* view = app.add_subcommand("view", "show a scene on an emulated panel in a live window, paced to the panel's SPI bus");
+    view->add_option("scene", view_opt.scene, "scene file (TOML)")->required();
+    view->add_option("--panel", view_opt.panel, "panel (glint/panel/panels.hpp), e.g. st7789_240x240")->required();
+    view->add_option("--rotation", view_opt.rotation, "0, 90, 180 or 270 degrees counter-clockwise (key R: the next one)");
+    view->add_option("--dither", view_opt.dither, "for one-bit panels: threshold, bayer or diffusion");
+    view->add_option("--scale", view_opt.scale, "window pixels per panel pixel (default: the largest that fits 960x720)");
+    view->add_option("--spi-hz", view_opt.spi_hz, "SPI clock the frames are paced to (default: the panel's rated clock)");
+    view->add_option("--shading", view_opt.shading, "start with every object flat, gouraud or phong (keys F, G, P)");
+    view->add_option("--pause-at", view_opt.pause_at, "animate frames 0..K, then hold frame K and print \"SHOWING frame K\"");
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*render) {
-            if (out.empty() && !compare_flag && diff.empty() && !frame_out.checksum && frame_out.raw.empty()) {
-                std::fprintf(stderr, "glint-sim render: nothing to do: give -o FILE, --compare, --diff FILE, --checksum or --raw FILE\n");
+            if (out.empty() && !compare_flag && diff.empty() && !frame_out.checksum && frame_out.raw.empty() && panel.name.empty()) {
+                std::fprintf(stderr, "glint-sim render: nothing to do: give -o FILE, --compare, --diff FILE, --checksum, --raw FILE or --panel NAME\n");
                 return 2;
+            }
+            if (!panel.name.empty()) {
+                if (reference || compare_flag || !diff.empty() || frame_out.checksum || !frame_out.raw.empty()) {
+                    std::fprintf(stderr, "glint-sim render: --panel takes -o, --frame, --shading, --rotation and --dither only\n");
+                    return 2;
+                }
+                return run_render_panel(scene, out, shading, frame, panel);
             }
             return run_render(scene, out, reference, compare_flag, diff, shading, frame, frame_out);
         }
         if (*gallery) return run_gallery(manifest, gallery_out);
+        if (*panels) return glint::sim::run_panel_gallery(panels_scene, panels_out, panels_frame);
+        if (*view) return glint::sim::run_view(view_opt);
         if (*bake) {
             glint::sim::BakeOptions opt;
             opt.frames = bake_frames;

@@ -6,6 +6,8 @@
 #   qemu.lm3s6965evb.oled_frame       firmware renders oled_turntable.toml, sends it over SSI0 to the emulated
 #                                     SSD0323; the screendump equals `glint-sim render --frame K` pixel for pixel
 #   qemu.lm3s6965evb.oled_other_frame the same dump against host frame K+1 must differ (the check can fail)
+#   qemu.lm3s6965evb.oled_bands_frame the same frame drawn in bands of 16 rows, two band buffers, each band
+#                                     streamed while the next is drawn: the same screendump
 #   qemu.lm3s6965evb.oled_every_frame one whole turn, frame by frame (the firmware waits for a key after each):
 #                                     every screendump equals the host's frame
 #   qemu.microbit.checksum            firmware renders frame K of microbit_sphere.toml in 16 KiB of RAM on the
@@ -81,8 +83,11 @@ add_test(NAME qemu.lm3s6965evb.oled_other_frame
 add_test(NAME qemu.lm3s6965evb.oled_every_frame
          COMMAND ${Python3_EXECUTABLE} ${oled} animate --qemu ${GLINT_QEMU_ARM} --elf ${m3}/oled_turntable_step.elf
                  --frames ${oled_frames} --sim $<TARGET_FILE:glint-sim> --scene ${oled_scene} --timeout 60)
+add_test(NAME qemu.lm3s6965evb.oled_bands_frame
+         COMMAND ${Python3_EXECUTABLE} ${oled} check --qemu ${GLINT_QEMU_ARM} --elf ${m3}/oled_bands_capture.elf
+                 --sim $<TARGET_FILE:glint-sim> --scene ${oled_scene} --frame ${capture_frame} --timeout 30)
 set_tests_properties(qemu.lm3s6965evb.oled_frame qemu.lm3s6965evb.oled_other_frame qemu.lm3s6965evb.oled_every_frame
-                     PROPERTIES TIMEOUT 90)
+                     qemu.lm3s6965evb.oled_bands_frame PROPERTIES TIMEOUT 90)
 
 set(m0 ${build_cortex-m0}/firmware/apps)
 math(EXPR other_checksum_frame "${checksum_frame} + 1")

@@ -16,6 +16,8 @@
 //     with 0x80 a delay in milliseconds as two bytes, little-endian. The driver adds what depends on the
 //     run-time choice (rotation, colour order, inversion, display on) after it. Script values are those of
 //     the Linux and Adafruit drivers cited in DISPLAYS.md; delays are the datasheet minimums they use.
+//   - On Solomon OLEDs the COM remap mirrors within the rows multiplexed (the glass's height), not the RAM's:
+//     an SSD1306 128x32 has 8 pages of RAM and drives 4; an SSD0323 has 80 rows and drives 64.
 //   - Offsets are physical; a driver's address offsets at other rotations follow from them. The ST7735 ones are
 //     Adafruit's column/row starts (given for MX|MY addressing) turned physical: 128x128 sits at rows 31..158.
 //     Which of several modules with one controller a user has (BGR or not, inverted or not) is
@@ -90,7 +92,7 @@ inline constexpr std::uint8_t ili9341[] = {
     0xC1, 1, 0x10,  // PWCTRL2
     0xC5, 2, 0x3E, 0x28,
     0xC7, 1, 0x86,
-    0x3A, 1, 0x55,  // COLMOD: 16 bits per pixel
+    0x3A, 1, 0x05,  // COLMOD: 16 bits per pixel
     0xB1, 2, 0x00, 0x1B,
     0xF2, 1, 0x00,
     0x26, 1, 0x01,  // GAMSET
@@ -177,7 +179,7 @@ inline constexpr PanelSpec ssd1351_128x128{"ssd1351_128x128", Controller::ssd135
                                            20'000'000, scripts::ssd1351, sizeof scripts::ssd1351};
 inline constexpr PanelSpec ssd1306_128x64{"ssd1306_128x64", Controller::ssd1306, 128, 64, 128, 64, 0, 0, true, true, false, false,
                                           10'000'000, scripts::ssd1306_128x64, sizeof scripts::ssd1306_128x64};
-inline constexpr PanelSpec ssd1306_128x32{"ssd1306_128x32", Controller::ssd1306, 128, 32, 128, 32, 0, 0, true, true, false, false,
+inline constexpr PanelSpec ssd1306_128x32{"ssd1306_128x32", Controller::ssd1306, 128, 32, 128, 64, 0, 0, true, true, false, false,
                                           10'000'000, scripts::ssd1306_128x32, sizeof scripts::ssd1306_128x32};
 inline constexpr PanelSpec ssd0323_128x64{"ssd0323_128x64", Controller::ssd0323, 128, 64, 128, 80, 0, 0, false, false, false, false,
                                           10'000'000, scripts::ssd0323, sizeof scripts::ssd0323};

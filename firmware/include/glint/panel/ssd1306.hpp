@@ -28,7 +28,7 @@ public:
     static constexpr int window_bytes = 6;  // 0x21 + 2, 0x22 + 2
 
     constexpr explicit Ssd1306(const PanelSpec& spec, Rotation rotation = Rotation::r0)
-        : spec_(&spec), orientation_(Orientation::of(spec, rotation)), map_(address_map(spec, rotation, spec.ram_width, spec.ram_height)) {}
+        : spec_(&spec), orientation_(Orientation::of(spec, rotation)), map_(address_map(spec, rotation, spec.ram_width, spec.glass_height)) {}
 
     constexpr const PanelSpec& spec() const { return *spec_; }
     constexpr int width() const { return orientation_.width; }
