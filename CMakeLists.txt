@@ -17,6 +17,7 @@ if(CMAKE_CROSSCOMPILING)  # a firmware build (cmake/toolchain-arm-none-eabi.cmak
   return()
 endif()
 add_subdirectory(sim)
+add_subdirectory(host)
 
 if(GLINT_BUILD_TESTS)
   enable_testing()

@@ -40,7 +40,7 @@ target_link_libraries(glint_panel_sim PUBLIC glint::core)
 glint_warnings(glint_panel_sim)
 
 # A scene on a panel: rendered in the panel's format, sent through glint's driver, shown by the emulator.
-add_library(glint_panel STATIC panel/glass.cpp)
+add_library(glint_panel STATIC panel/glass.cpp panel/bus_record.cpp)
 target_link_libraries(glint_panel PUBLIC glint_panel_sim glint_render)
 glint_warnings(glint_panel)
 target_link_libraries(glint-sim PRIVATE glint_panel)

@@ -116,3 +116,6 @@ target_compile_definitions(test_panels PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DI
 # Panel emulators: hand-written byte streams per controller family.
 glint_test(test_panel_emulator)
 target_link_libraries(test_panel_emulator PRIVATE glint_panel_sim)
+
+# The host transports against emulated devices (umockdev).
+add_subdirectory(host)

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "glint_sim/bake.hpp"
+#include "glint_sim/bus_record.hpp"
 #include "glint_sim/panel.hpp"
 #include "glint_sim/panel_emulator.hpp"
 #include "glint_sim/render.hpp"
@@ -72,6 +73,7 @@ struct PanelChoice {
     std::string name;
     int rotation = 0;
     std::string dither = "diffusion";
+    std::string stream;  // write the bus traffic (glint_sim/bus_record.hpp)
 };
 
 int run_render_panel(const std::string& scene_path, const std::string& out, const std::string& shading, int frame, const PanelChoice& choice) {
@@ -100,6 +102,19 @@ int run_render_panel(const std::string& scene_path, const std::string& out, cons
     emu->finish();
     const std::uint64_t bytes = emu->stats().command_bytes + emu->stats().data_bytes - init.command_bytes - init.data_bytes;
     if (!out.empty()) write_png(out, glass_image(*spec, emu->glass()));
+    if (!choice.stream.empty()) {
+        std::ostringstream text;
+        RecordingBus rec(text);
+        init_panel(rec, *spec, po.rotation);
+        send_frame(rec, f);
+        const std::string tmp = choice.stream + ".tmp";
+        {
+            std::ofstream file(tmp, std::ios::binary);
+            file << text.str();
+            if (!file) throw std::runtime_error(choice.stream + ": cannot write");
+        }
+        std::filesystem::rename(tmp, choice.stream);
+    }
     std::printf("%s: %s at %d degrees: %llu bytes a frame (%u of them pixels), %.1f frames/s at the rated %.2f MHz\n", scene_path.c_str(),
                 spec->name, choice.rotation, static_cast<unsigned long long>(bytes),
                 glint::panel::wire_bytes(glint::panel::wire_of(spec->controller), f.width, f.height),
@@ -238,6 +253,10 @@ int main(int argc, char** argv) {
         ->needs(panel_opt);
     render->add_option("--dither", panel.dither, "with --panel, for one-bit panels: threshold, bayer or diffusion (Floyd-Steinberg)")
         ->check(CLI::IsMember({"threshold", "bayer", "diffusion"}))
+        ->needs(panel_opt);
+    render->add_option("--stream", panel.stream,
+                       "with --panel: write what the driver sent (init and the frame) as text: C/D lines of hex bytes with "
+                       "D/C low/high, R 1/0 reset, W ms delays")
         ->needs(panel_opt);
 
     std::string manifest, gallery_out = "docs/gallery";
