@@ -1,8 +1,8 @@
 // glint-stream: a scene, turning, streamed to a real panel — over Linux spidev with libgpiod control lines,
 // an FT232H USB-to-SPI bridge, or a GUD USB display — or into the simulator's panel emulator.
 //
-// Each frame is rendered in the panel's format (glint_sim/panel.hpp), then only what changed since the last
-// frame is sent (glint/panel/damage.hpp; --full sends whole frames). Once a second, and at the end, it
+// Each frame is rendered in the panel's format (glint_sim/panel.hpp) on a second thread while the previous
+// one is on the bus, then only what changed since the last frame is sent (glint/panel/damage.hpp; --full sends whole frames). Once a second, and at the end, it
 // prints frames per second, bytes per frame, and the bus's share of the frame time: the bytes' wire time at
 // the SPI clock against the wall time, and the tool's own time outside the transfers.
 #include <CLI/CLI.hpp>
@@ -11,6 +11,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,7 +35,9 @@ using Clock = std::chrono::steady_clock;
 std::atomic<bool> stop{false};
 void on_signal(int) { stop = true; }
 
-// The simulator's emulator as a transport: for trying the tool without hardware.
+// The simulator's emulator as a transport, for trying the tool without hardware. It takes as long as a
+// synchronous SPI bus at clock_hz would: the bytes' wire time is slept off (in wait(), or once a millisecond
+// is owed), and counted as time inside transfers.
 class EmulatorBus : public host::HostBus {
 public:
     EmulatorBus(const panel::PanelSpec& spec, std::uint32_t hz) : emu_(sim::PanelEmulator::make(spec)), hz_(hz) {}
@@ -43,16 +46,29 @@ public:
         emu_->write(dc, bytes, n);
         (dc == panel::Dc::command ? counters_.command_bytes : counters_.data_bytes) += n;
         ++counters_.calls;
+        owed_ += std::chrono::duration<double>(8.0 * static_cast<double>(n) / hz_);
+        if (owed_ > std::chrono::milliseconds(1)) settle();
+        counters_.in_transfer += Clock::now() - t0;
+    }
+    void wait() override {
+        const auto t0 = Clock::now();
+        settle();
         counters_.in_transfer += Clock::now() - t0;
     }
     void set_reset(bool asserted) override { emu_->set_reset(asserted); }
     void delay_ms(std::uint32_t ms) override { emu_->delay_ms(ms); }
     std::uint32_t clock_hz() const override { return hz_; }
-    sim::PanelEmulator& emulator() { return *emu_; }
 
 private:
+    void settle() {
+        std::this_thread::sleep_until(start_ + std::chrono::duration_cast<Clock::duration>(owed_));
+        start_ = Clock::now();
+        owed_ = {};
+    }
     std::unique_ptr<sim::PanelEmulator> emu_;
     std::uint32_t hz_;
+    Clock::time_point start_ = Clock::now();
+    std::chrono::duration<double> owed_{0};
 };
 
 // A GUD display as the "driver" damage.hpp's partial updates talk to: a window is a SET_BUFFER request
@@ -93,7 +109,7 @@ struct Options {
 
 struct Totals {
     std::uint64_t frames = 0, bytes = 0, full_bytes = 0, calls = 0;
-    Clock::duration wall{}, in_transfer{}, render{};
+    Clock::duration wall{}, in_transfer{}, render{};  // render: time spent waiting for the render thread
 };
 
 void print(const char* label, const Totals& t, std::uint32_t hz) {
@@ -110,6 +126,7 @@ void print(const char* label, const Totals& t, std::uint32_t hz) {
         std::printf(", bus limit %.1f frames/s at %.2f MHz, wire time %.0f %% of the wall time, outside transfers %.2f ms/frame",
                     n / wire, hz / 1e6, 100.0 * wire / wall, 1e3 * (wall - xfer) / n);
     }
+    std::printf(", waiting for the renderer %.2f ms/frame", 1e3 * std::chrono::duration<double>(t.render).count() / n);
     std::printf("\n");
     std::fflush(stdout);
 }
@@ -201,10 +218,12 @@ int run(const Options& o) {
     std::optional<sim::PanelFrame> previous;
     auto last_print = Clock::now();
     const auto period = o.fps_limit > 0 ? std::chrono::duration<double>(1.0 / o.fps_limit) : std::chrono::duration<double>(0);
+    std::future<sim::PanelFrame> next = std::async(std::launch::async, render, 0);
     for (int f = 0; (o.frames == 0 || f < o.frames) && !stop; ++f) {
         const auto t0 = Clock::now();
-        sim::PanelFrame cur = render(f);
+        sim::PanelFrame cur = next.get();  // waits only when rendering is slower than the bus
         const auto t1 = Clock::now();
+        next = std::async(std::launch::async, render, f + 1);
         if (bus) bus->reset_counters(); else gud->reset_counters();
         std::uint64_t full_bytes = 0, bytes = 0;
         try {

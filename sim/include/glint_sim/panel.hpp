@@ -7,6 +7,7 @@
 //     Rgb565 for RGB565 panels, Grey4 for the SSD0323, Grey8 dithered to Mono1 for the SSD1306.
 //   - with_driver() runs a callable with the panel's driver for any bus type: the one dispatch on the
 //     controller family, so tools and tests drive emulators, counting buses and real buses alike.
+//   - init_panel, send_frame and send_update end with bus.wait(): the driver they make lives only that long.
 //   - Glass images are RGB888, the viewer's picture (glint_sim/panel_emulator.hpp).
 #pragma once
 
@@ -84,6 +85,7 @@ decltype(auto) with_driver(const panel::PanelSpec& spec, panel::Rotation r, F&& 
 template <typename Bus>
 void init_panel(Bus& bus, const panel::PanelSpec& spec, panel::Rotation r) {
     with_driver<Bus>(spec, r, [&](const auto& d) { d.init(bus); });
+    bus.wait();
 }
 
 // The whole frame.
@@ -92,6 +94,7 @@ void send_frame(Bus& bus, PanelFrame& frame) {
     with_driver<Bus>(*frame.spec, frame.rotation, [&](const auto& d) {
         using Format = typename SourceFormat<std::decay_t<decltype(d)>::wire>::type;
         d.write(bus, frame.view<Format>());
+        bus.wait();  // the driver's bytes live in it (glint/panel/bus.hpp, lifetime)
     });
 }
 
@@ -100,7 +103,9 @@ template <typename Bus>
 panel::UpdateStats send_update(Bus& bus, PanelFrame& previous, PanelFrame& frame) {
     return with_driver<Bus>(*frame.spec, frame.rotation, [&](const auto& d) {
         using Format = typename SourceFormat<std::decay_t<decltype(d)>::wire>::type;
-        return panel::update(d, bus, previous.view<Format>(), frame.view<Format>());
+        const panel::UpdateStats st = panel::update(d, bus, previous.view<Format>(), frame.view<Format>());
+        bus.wait();
+        return st;
     });
 }
 

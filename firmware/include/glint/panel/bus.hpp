@@ -13,13 +13,14 @@
 //     is parameters (MIPI-DCS, SSD1351) and pixel data.
 //   - Lifetime: write() may return before its bytes are on the wire (a DMA transfer behind it); the bytes
 //     must stay untouched until the next write() or wait() returns, and a bus with one channel makes its
-//     next write() wait for the previous one. A synchronous bus satisfies that trivially. Bytes the driver
-//     makes itself (commands, encoded pixel chunks) live in its own buffers, two alternating chunk buffers
-//     for pixels (one is encoded while the other is sent), and it waits before returning. Rows of a frame
-//     already in the wire format (Rgb565Be) go to write() as they are and the driver does NOT wait: the
-//     caller may draw the next band into its other buffer meanwhile, and reuses this one after its next
-//     driver call (whose first write() waits) or after bus.wait() (stream.hpp does exactly this).
-//   - Costs: one write() per command byte, one per parameter run, one per pixel chunk (wire_chunk bytes).
+//     next write() wait for the previous one. A synchronous bus satisfies that trivially. Drivers never
+//     wait: the bytes they make (commands, encoded pixel chunks) live in the driver object, in slots that
+//     alternate (encode.hpp), and rows of a frame already in the wire format (Rgb565Be) go to write() as
+//     they are. So the caller calls bus.wait() at the end of a frame or update, before reusing a frame or
+//     band it handed over in the wire format, and before destroying the driver; meanwhile it may draw the
+//     next band into another buffer (stream.hpp does exactly this).
+//   - Costs: one write() per command byte, one per parameter run, one per pixel chunk (wire_chunk bytes) or
+//     per row of a wire-format frame.
 #pragma once
 
 #include <cstddef>

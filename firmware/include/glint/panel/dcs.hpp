@@ -45,9 +45,9 @@ public:
     constexpr void init(Bus& bus) const {
         hardware_reset(bus);
         run_script(bus, spec_->init, spec_->init_size, true);
-        command(bus, 0x36, {madctl()}, true);
-        command(bus, spec_->inverted ? 0x21 : 0x20, {}, true);
-        command(bus, 0x29, {}, true);  // DISPON
+        detail::command(bus, scratch_, 0x36, {madctl()}, true);
+        detail::command(bus, scratch_, spec_->inverted ? 0x21 : 0x20, {}, true);
+        detail::command(bus, scratch_, 0x29, {}, true);  // DISPON
         bus.delay_ms(20);
     }
 
@@ -60,10 +60,10 @@ public:
         const AxisMap& p = map_.transpose ? map_.columns : map_.rows;
         const int c0 = r.x + c.offset, c1 = r.x + r.width - 1 + c.offset;
         const int p0 = r.y + p.offset, p1 = r.y + r.height - 1 + p.offset;
-        command(bus, 0x2A, {hi(c0), lo(c0), hi(c1), lo(c1)}, true);
-        command(bus, 0x2B, {hi(p0), lo(p0), hi(p1), lo(p1)}, true);
-        command(bus, 0x2C, {}, true);
-        detail::stream_rgb565(bus, src, first_row, r);
+        detail::command(bus, scratch_, 0x2A, {hi(c0), lo(c0), hi(c1), lo(c1)}, true);
+        detail::command(bus, scratch_, 0x2B, {hi(p0), lo(p0), hi(p1), lo(p1)}, true);
+        detail::command(bus, scratch_, 0x2C, {}, true);
+        detail::stream_rgb565(bus, scratch_, src, first_row, r);
     }
     template <typename Format>
     constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
@@ -77,6 +77,7 @@ private:
     const PanelSpec* spec_;
     Orientation orientation_;
     AddressMap map_;
+    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel

@@ -43,8 +43,8 @@ public:
     constexpr void init(Bus& bus) const {
         hardware_reset(bus);
         run_script(bus, spec_->init, spec_->init_size, false);
-        command(bus, 0xA0, {remap()}, false);
-        command(bus, 0xAF, {}, false);  // display on
+        detail::command(bus, scratch_, 0xA0, {remap()}, false);
+        detail::command(bus, scratch_, 0xAF, {}, false);  // display on
     }
 
     template <typename Format>
@@ -52,14 +52,14 @@ public:
         static_assert(Format::bytes == 1, "an SSD0323 takes Grey4 frames (one level per byte)");
         if (r.empty()) return;
         const detail::AddressRect w = detail::address_rect(map_, r);
-        command(bus, 0x15, {static_cast<std::uint8_t>(w.a0 / 2), static_cast<std::uint8_t>((w.a1 - 1) / 2)}, false);
-        command(bus, 0x75, {static_cast<std::uint8_t>(w.q0), static_cast<std::uint8_t>(w.q1 - 1)}, false);
+        detail::command(bus, scratch_, 0x15, {static_cast<std::uint8_t>(w.a0 / 2), static_cast<std::uint8_t>((w.a1 - 1) / 2)}, false);
+        detail::command(bus, scratch_, 0x75, {static_cast<std::uint8_t>(w.q0), static_cast<std::uint8_t>(w.q1 - 1)}, false);
         const detail::AddressedSource<Format> at{src, first_row, map_};
-        detail::ChunkWriter<Bus> out(bus);
+        detail::ChunkWriter<Bus> out(bus, scratch_);
         for (int q = w.q0; q < w.q1; ++q)
             for (int a = w.a0; a < w.a1; a += 2)
                 out.put(static_cast<std::uint8_t>(((at(a, q) & 0x0F) << 4) | (at(a + 1, q) & 0x0F)));
-        out.finish();
+        out.flush();
     }
     template <typename Format>
     constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
@@ -70,6 +70,7 @@ private:
     const PanelSpec* spec_;
     Orientation orientation_;
     AddressMap map_;
+    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel

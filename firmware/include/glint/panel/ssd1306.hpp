@@ -39,9 +39,9 @@ public:
     constexpr void init(Bus& bus) const {
         hardware_reset(bus);
         run_script(bus, spec_->init, spec_->init_size, false);
-        command(bus, map_.columns.mirror ? 0xA1 : 0xA0, {}, false);
-        command(bus, map_.rows.mirror ? 0xC8 : 0xC0, {}, false);
-        command(bus, 0xAF, {}, false);  // display on
+        detail::command(bus, scratch_, map_.columns.mirror ? 0xA1 : 0xA0, {}, false);
+        detail::command(bus, scratch_, map_.rows.mirror ? 0xC8 : 0xC0, {}, false);
+        detail::command(bus, scratch_, 0xAF, {}, false);  // display on
     }
 
     template <typename Format>
@@ -49,17 +49,17 @@ public:
         static_assert(Format::bytes == 1, "an SSD1306 takes one-bit frames (Mono1, dither.hpp)");
         if (r.empty()) return;
         const detail::AddressRect w = detail::address_rect(map_, r);
-        command(bus, 0x21, {static_cast<std::uint8_t>(w.a0), static_cast<std::uint8_t>(w.a1 - 1)}, false);
-        command(bus, 0x22, {static_cast<std::uint8_t>(w.q0 / 8), static_cast<std::uint8_t>((w.q1 - 1) / 8)}, false);
+        detail::command(bus, scratch_, 0x21, {static_cast<std::uint8_t>(w.a0), static_cast<std::uint8_t>(w.a1 - 1)}, false);
+        detail::command(bus, scratch_, 0x22, {static_cast<std::uint8_t>(w.q0 / 8), static_cast<std::uint8_t>((w.q1 - 1) / 8)}, false);
         const detail::AddressedSource<Format> at{src, first_row, map_};
-        detail::ChunkWriter<Bus> out(bus);
+        detail::ChunkWriter<Bus> out(bus, scratch_);
         for (int q = w.q0; q < w.q1; q += 8)
             for (int a = w.a0; a < w.a1; ++a) {
                 unsigned byte = 0;
                 for (int k = 0; k < 8; ++k) byte |= (at(a, q + k) != 0 ? 1u : 0u) << k;
                 out.put(static_cast<std::uint8_t>(byte));
             }
-        out.finish();
+        out.flush();
     }
     template <typename Format>
     constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
@@ -70,6 +70,7 @@ private:
     const PanelSpec* spec_;
     Orientation orientation_;
     AddressMap map_;
+    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel

@@ -41,9 +41,9 @@ public:
     constexpr void init(Bus& bus) const {
         hardware_reset(bus);
         run_script(bus, spec_->init, spec_->init_size, true);
-        command(bus, 0xA0, {remap()}, true);
-        command(bus, 0xA1, {0x00}, true);  // start line
-        command(bus, 0xAF, {}, true);      // display on
+        detail::command(bus, scratch_, 0xA0, {remap()}, true);
+        detail::command(bus, scratch_, 0xA1, {0x00}, true);  // start line
+        detail::command(bus, scratch_, 0xAF, {}, true);      // display on
     }
 
     template <typename Format>
@@ -53,10 +53,10 @@ public:
         const int cu = map_.transpose ? r.y : r.x, cn = map_.transpose ? r.height : r.width;
         const int ru = map_.transpose ? r.x : r.y, rn = map_.transpose ? r.width : r.height;
         const int c0 = cu + map_.columns.offset, r0 = ru + map_.rows.offset;
-        command(bus, 0x15, {static_cast<std::uint8_t>(c0), static_cast<std::uint8_t>(c0 + cn - 1)}, true);
-        command(bus, 0x75, {static_cast<std::uint8_t>(r0), static_cast<std::uint8_t>(r0 + rn - 1)}, true);
-        command(bus, 0x5C, {}, true);
-        detail::stream_rgb565(bus, src, first_row, r);
+        detail::command(bus, scratch_, 0x15, {static_cast<std::uint8_t>(c0), static_cast<std::uint8_t>(c0 + cn - 1)}, true);
+        detail::command(bus, scratch_, 0x75, {static_cast<std::uint8_t>(r0), static_cast<std::uint8_t>(r0 + rn - 1)}, true);
+        detail::command(bus, scratch_, 0x5C, {}, true);
+        detail::stream_rgb565(bus, scratch_, src, first_row, r);
     }
     template <typename Format>
     constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
@@ -67,6 +67,7 @@ private:
     const PanelSpec* spec_;
     Orientation orientation_;
     AddressMap map_;
+    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel

@@ -5,7 +5,7 @@
 //     other buffer. In the panel's wire format (Rgb565Be on RGB565 panels) the driver passes the band's rows
 //     to the bus uncopied and returns at once, so a DMA bus sends band n while the CPU draws band n + 1;
 //     the next band's first command write waits for it (bus.hpp, lifetime). Other formats are encoded in
-//     chunks by the driver and overlap only chunk by chunk.
+//     chunks by the driver and overlap chunk by chunk. The frame ends with bus.wait().
 //   - Bands cover whole wire units: Band is a multiple of 16 rows (baked.hpp), and the panel must not be
 //     transposed (rotation 0 or 180) for an SSD1306 or SSD0323, whose units then run along rows.
 //   - RAM: two bands of colour and one of depth; the bus's buffers are its own.

@@ -17,7 +17,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <initializer_list>
 
 #include "glint/panel/bus.hpp"
 #include "glint/panel/panels.hpp"
@@ -82,17 +81,6 @@ constexpr void run_script(Bus& bus, const std::uint8_t* script, std::size_t size
             i += 2;
         }
     }
-}
-
-// A command with up to four parameters, built on the stack.
-template <typename Bus>
-constexpr void command(Bus& bus, std::uint8_t cmd, std::initializer_list<std::uint8_t> params, bool params_as_data) {
-    std::uint8_t buf[8] = {};
-    std::size_t n = 0;
-    for (std::uint8_t p : params) buf[n++] = p;
-    bus.write(Dc::command, &cmd, 1);
-    if (n > 0) bus.write(params_as_data ? Dc::data : Dc::command, buf, n);
-    bus.wait();  // buf lives on this frame
 }
 
 // The hardware reset pulse every driver starts with: RESET low 1 ms, high, 120 ms to settle.
