@@ -104,6 +104,7 @@ struct Options {
     int frames = 0;  // 0: until interrupted
     double fps_limit = 0;
     bool full = false;
+    int window_overhead = -1;  // bytes; -1: estimated from the bus's own cost per call
     int reconnect_s = 10;
 };
 
@@ -214,6 +215,16 @@ int run(const Options& o) {
     };
 
     const std::uint32_t hz = bus ? bus->clock_hz() : 0;
+    // What a window costs beyond its bytes (glint/panel/damage.hpp): each run of one D/C level is a transfer
+    // of its own (six per window where parameters go with D/C high, two where they go low), and a transfer
+    // costs what the bus's calls during init cost on average, in bytes of wire time.
+    std::uint32_t window_overhead = o.window_overhead >= 0 ? static_cast<std::uint32_t>(o.window_overhead) : 0;
+    if (bus && o.window_overhead < 0 && bus->counters().calls > 0 && hz > 0) {
+        const double per_call = std::chrono::duration<double>(bus->counters().in_transfer).count() / static_cast<double>(bus->counters().calls);
+        const bool params_high = spec->controller == panel::Controller::mipi_dcs || spec->controller == panel::Controller::ssd1351;
+        window_overhead = static_cast<std::uint32_t>(per_call * hz / 8.0 * (params_high ? 6 : 2));
+        std::printf("glint-stream: %.1f us per bus call: a window costs %u bytes more than its own\n", per_call * 1e6, window_overhead);
+    }
     Totals total, second;
     std::optional<sim::PanelFrame> previous;
     auto last_print = Clock::now();
@@ -230,7 +241,7 @@ int run(const Options& o) {
             if (gud) {
                 const GudSink sink{*gud};
                 NoBus nb;
-                const panel::UpdateStats st = previous && !o.full ? panel::update(sink, nb, previous->view<Rgb565>(), cur.view<Rgb565>())
+                const panel::UpdateStats st = previous && !o.full ? panel::update(sink, nb, previous->view<Rgb565>(), cur.view<Rgb565>(), window_overhead)
                                                                   : (gud->flush(cur.pixels.data()), panel::UpdateStats{1, 0, 0});
                 gud->wait();
                 full_bytes = static_cast<std::uint64_t>(cur.width * cur.height * 2 + GudSink::window_bytes);
@@ -238,7 +249,7 @@ int run(const Options& o) {
                 (void)st;
             } else {
                 if (previous && !o.full) {
-                    full_bytes = sim::send_update(*bus, *previous, cur).full_bytes;
+                    full_bytes = sim::send_update(*bus, *previous, cur, window_overhead).full_bytes;
                 } else {
                     sim::send_frame(*bus, cur);
                     full_bytes = bus->counters().command_bytes + bus->counters().data_bytes;
@@ -314,6 +325,9 @@ int main(int argc, char** argv) {
     app.add_option("-n,--frames", o.frames, "frames to send, 0: until Ctrl-C")->check(CLI::Range(0, 100'000'000));
     app.add_option("--fps-limit", o.fps_limit, "at most this many frames per second, 0: as fast as the bus goes")->check(CLI::Range(0.0, 10'000.0));
     app.add_flag("--full", o.full, "send whole frames (no partial updates)");
+    app.add_option("--window-overhead", o.window_overhead,
+                   "partial updates: bytes a new window costs beyond its own (default: estimated from the bus's time per call)")
+        ->check(CLI::Range(0, 1'000'000));
     app.add_option("--reconnect", o.reconnect_s, "seconds to wait for an unplugged device to come back")->check(CLI::Range(0, 3600));
     CLI11_PARSE(app, argc, argv);
     if (o.transport != "gud" && o.panel.empty()) {

@@ -100,10 +100,10 @@ void send_frame(Bus& bus, PanelFrame& frame) {
 
 // What changed from `previous` (same panel, rotation and size).
 template <typename Bus>
-panel::UpdateStats send_update(Bus& bus, PanelFrame& previous, PanelFrame& frame) {
+panel::UpdateStats send_update(Bus& bus, PanelFrame& previous, PanelFrame& frame, std::uint32_t window_overhead = 0) {
     return with_driver<Bus>(*frame.spec, frame.rotation, [&](const auto& d) {
         using Format = typename SourceFormat<std::decay_t<decltype(d)>::wire>::type;
-        const panel::UpdateStats st = panel::update(d, bus, previous.view<Format>(), frame.view<Format>());
+        const panel::UpdateStats st = panel::update(d, bus, previous.view<Format>(), frame.view<Format>(), window_overhead);
         bus.wait();
         return st;
     });

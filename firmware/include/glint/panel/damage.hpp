@@ -9,6 +9,9 @@
 //     new window (Driver::window_bytes). A span then extends the rectangle above it when the pixels that adds
 //     cost less than opening a window of its own; otherwise it opens one. Rectangles never overlap, so each
 //     changed pixel is sent once, and the panel ends up showing the new frame exactly as after a full update.
+//   - `window_overhead`: what a window costs the transport beyond its bytes, in bytes of wire time (a bus that
+//     toggles D/C with a system call per command pays that on each of the window's commands); added to
+//     Driver::window_bytes in every merge decision, it trades bytes for fewer, larger rectangles. 0: bytes only.
 //   - At most max_spans spans per group and max_rects open rectangles: beyond that spans are merged over
 //     their smallest gaps (more bytes, never a wrong picture).
 //   - Costs: one comparison per byte of the frame; the bytes sent are returned with those of a full update.
@@ -38,15 +41,17 @@ struct Span {
 
 // Wire bytes of a w x h rectangle plus its window.
 template <typename Driver>
-constexpr std::uint32_t rect_cost(int w, int h) {
+constexpr std::uint32_t rect_cost(int w, int h) {  // the bytes sent
     return static_cast<std::uint32_t>(Driver::window_bytes) + wire_bytes(Driver::wire, w, h);
 }
 }  // namespace detail
 
 template <typename Driver, typename Bus, typename Format>
-constexpr UpdateStats update(const Driver& driver, Bus& bus, const FrameView<Format>& previous, const FrameView<Format>& frame) {
+constexpr UpdateStats update(const Driver& driver, Bus& bus, const FrameView<Format>& previous, const FrameView<Format>& frame,
+                             std::uint32_t window_overhead = 0) {
     using detail::Span;
     constexpr int bytes = Format::bytes;
+    const std::uint32_t window = static_cast<std::uint32_t>(Driver::window_bytes) + window_overhead;
     const int ux = driver.align_x(), uy = driver.align_y();
     const int w = driver.width(), h = driver.height();
     UpdateStats stats;
@@ -77,7 +82,7 @@ constexpr UpdateStats update(const Driver& driver, Bus& bus, const FrameView<For
                 continue;
             }
             // A new span, unless bridging the gap is cheaper than a window.
-            if (n > 0 && wire_bytes(Driver::wire, x - spans[n - 1].x1, uy) < static_cast<std::uint32_t>(Driver::window_bytes)) {
+            if (n > 0 && wire_bytes(Driver::wire, x - spans[n - 1].x1, uy) < window) {
                 spans[n - 1].x1 = x + ux;
                 continue;
             }
@@ -108,7 +113,7 @@ constexpr UpdateStats update(const Driver& driver, Bus& bus, const FrameView<For
                 const std::uint32_t merged = wire_bytes(Driver::wire, x1 - x0, r.height + uy);
                 const std::uint32_t apart = wire_bytes(Driver::wire, r.width, r.height) + wire_bytes(Driver::wire, sp.x1 - sp.x0, uy);
                 const std::uint32_t extra = merged - apart;
-                if (extra < static_cast<std::uint32_t>(Driver::window_bytes) && (best < 0 || extra < best_extra)) {
+                if (extra < window && (best < 0 || extra < best_extra)) {
                     best = i;
                     best_extra = extra;
                 }
