@@ -117,5 +117,14 @@ target_compile_definitions(test_panels PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DI
 glint_test(test_panel_emulator)
 target_link_libraries(test_panel_emulator PRIVATE glint_panel_sim)
 
+# glint-sim view, the live panel window, under Xvfb: its screenshot against the emulated glass.
+add_subdirectory(view)
+
 # The host transports against emulated devices (umockdev).
 add_subdirectory(host)
+
+# Stiff and extreme cases at the scene level (issue 8): one scene file per case in data/stability, both
+# renderers, a verdict per case and a Markdown row per case and mode for the README.
+glint_test(test_stability_scenes)
+target_link_libraries(test_stability_scenes PRIVATE glint_render)
+target_compile_definitions(test_stability_scenes PRIVATE GLINT_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/data/stability")

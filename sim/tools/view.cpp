@@ -107,7 +107,20 @@ public:
                                " (DISPLAY=" + (display ? display : "unset") + ")");
         }
         quit_ = std::make_unique<SdlQuit>();
+        // Without a display SDL falls back to drivers that draw nowhere: a window nobody sees is an error,
+        // unless asked for by name (SDL_VIDEODRIVER=offscreen).
+        const char* driver = SDL_GetCurrentVideoDriver();
+        const std::string chosen = driver ? driver : "";
+        if ((chosen == "offscreen" || chosen == "dummy") && std::getenv("SDL_VIDEODRIVER") == nullptr) {
+            const char* display = std::getenv("DISPLAY");
+            return usage_error("cannot open a window: no display (SDL found only its \"" + chosen + "\" video driver; DISPLAY=" +
+                               (display ? display : "unset") + ")");
+        }
         SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "0");  // nearest neighbour: each panel pixel a scale x scale block
+        // The software renderer draws into the window's framebuffer; left to itself SDL would show that through
+        // OpenGL (llvmpipe under Xvfb). Plain X11 images instead: no GL driver needed, nothing between the
+        // renderer and the screen.
+        SDL_SetHint(SDL_HINT_FRAMEBUFFER_ACCELERATION, "0");
         window_.reset(SDL_CreateWindow("glint-sim view", SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, window_width(),
                                        window_height(), SDL_WINDOW_SHOWN));
         if (!window_) return sdl_error("SDL_CreateWindow");
