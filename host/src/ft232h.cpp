@@ -112,17 +112,17 @@ Ft232hBus::Ft232hBus(const Ft232hOptions& options)
     transfer_timeout_ms_ = static_cast<unsigned>(
         std::min<std::uint64_t>(opt_.timeout_ms + 2 * static_cast<std::uint64_t>(opt_.in_flight) * wire_ms, 600'000));
 
-    for (int i = 0; i < opt_.in_flight; ++i) {
-        auto s = std::make_unique<Slot>();
-        s->bus = this;
-        s->buf.resize(opt_.transfer_bytes);
-        s->xfer = libusb_alloc_transfer(0);
-        if (!s->xfer) throw BusError(name() + ": libusb_alloc_transfer failed");
-        slots_.push_back(std::move(s));
-    }
     try {
+        for (int i = 0; i < opt_.in_flight; ++i) {
+            auto s = std::make_unique<Slot>();
+            s->bus = this;
+            s->buf.resize(opt_.transfer_bytes);
+            s->xfer = libusb_alloc_transfer(0);
+            if (!s->xfer) throw BusError(name() + ": libusb_alloc_transfer failed");
+            slots_.push_back(std::move(s));
+        }
         init_chip();
-    } catch (...) {
+    } catch (...) {  // no destructor runs for a constructor that throws
         for (auto& s : slots_)
             if (!s->in_flight) libusb_free_transfer(s->xfer);
         slots_.clear();
@@ -190,7 +190,14 @@ void Ft232hBus::init_chip() {
     std::uint8_t packet[in_packet];
     while (clock::now() < deadline) {
         const auto t0 = clock::now();
-        const std::size_t n = usb_.bulk_in(in_endpoint, packet, sizeof packet, opt_.timeout_ms);
+        std::size_t n = 0;
+        try {
+            n = usb_.bulk_in(in_endpoint, packet, sizeof packet, opt_.timeout_ms);
+        } catch (const DeviceGone&) {
+            throw;
+        } catch (const BusError& e) {
+            throw BusError(std::string(e.what()) + " (reading the MPSSE's answer to its sync check)");
+        }
         counters_.in_transfer += clock::now() - t0;
         ++counters_.calls;
         if (n > 2) answer.insert(answer.end(), packet + 2, packet + n);
@@ -322,25 +329,24 @@ void Ft232hBus::on_transfer(libusb_transfer* xfer) {
         ++b.counters_.calls;
         return;
     }
-    if (!b.broken_.empty()) return;  // the first error is the one to report (later ones are its cancellations)
-    std::string what = b.name() + ": bulk OUT transfer " + std::to_string(s.number) + " (" + std::to_string(len) +
+    // Reported once everything is back (fail_pending), as the earliest failed transfer of the stream: the
+    // callbacks need not come in stream order (umockdev reaps timed-out transfers newest first).
+    b.failures_.push_back({s.number, len, static_cast<int>(xfer->status), xfer->actual_length});
+}
+
+std::string Ft232hBus::describe(const Failure& f) const {
+    std::string what = name() + ": bulk OUT transfer " + std::to_string(f.number) + " (" + std::to_string(f.len) +
                        " bytes)";
-    switch (xfer->status) {
+    switch (f.status) {
         case LIBUSB_TRANSFER_COMPLETED:
-            what += ": short: " + std::to_string(xfer->actual_length) + " bytes taken";
-            break;
+            return what + ": short: " + std::to_string(f.actual) + " bytes taken";
         case LIBUSB_TRANSFER_TIMED_OUT:
-            what += " timed out after " + std::to_string(b.transfer_timeout_ms_) +
-                    " ms: LIBUSB_TRANSFER_TIMED_OUT (the bridge did not take the bytes: unplugged, or not the "
-                    "device this stream was meant for)";
-            break;
-        case LIBUSB_TRANSFER_NO_DEVICE:
-            what += ": LIBUSB_TRANSFER_NO_DEVICE (device gone)";
-            b.broken_gone_ = true;
-            break;
-        default: what += std::string(": ") + libusb_error_name(xfer->status); break;
+            return what + " timed out after " + std::to_string(transfer_timeout_ms_) +
+                   " ms: LIBUSB_TRANSFER_TIMED_OUT (the bridge did not take the bytes: unplugged, or not the "
+                   "device this stream was meant for)";
+        case LIBUSB_TRANSFER_NO_DEVICE: return what + ": LIBUSB_TRANSFER_NO_DEVICE (device gone)";
+        default: return what + ": " + libusb_error_name(f.status);
     }
-    b.broken_ = what;
 }
 
 void Ft232hBus::poll(clock::time_point deadline) {
@@ -353,21 +359,21 @@ void Ft232hBus::poll(clock::time_point deadline) {
         broken_gone_ = rc == LIBUSB_ERROR_NO_DEVICE;
     }
     // libusb times transfers out itself; this is the backstop should it not.
-    if (broken_.empty() && clock::now() > deadline)
+    if (!failing() && clock::now() > deadline)
         broken_ = name() + ": bulk OUT transfers did not complete within " + std::to_string(transfer_timeout_ms_) +
                   " ms plus 2 s (libusb did not time them out)";
 }
 
 void Ft232hBus::await_slot(Slot& slot) {
     const auto deadline = clock::now() + std::chrono::milliseconds(transfer_timeout_ms_ + 2000);
-    while (slot.in_flight && broken_.empty()) poll(deadline);
-    if (!broken_.empty()) fail_pending();
+    while (slot.in_flight && !failing()) poll(deadline);
+    if (failing()) fail_pending();
 }
 
 void Ft232hBus::drain() {
     const auto deadline = clock::now() + std::chrono::milliseconds(transfer_timeout_ms_ + 2000);
-    while (in_flight_ > 0 && broken_.empty()) poll(deadline);
-    if (!broken_.empty()) fail_pending();
+    while (in_flight_ > 0 && !failing()) poll(deadline);
+    if (failing()) fail_pending();
 }
 
 void Ft232hBus::fail_pending() {
@@ -380,6 +386,18 @@ void Ft232hBus::fail_pending() {
     }
     for (auto& s : slots_)
         if (!s->in_flight) s->len = 0;  // nothing more goes out of a broken bus
+    if (broken_.empty() && !failures_.empty()) {
+        // The earliest transfer that failed for a reason of its own; our cancellations only if nothing else.
+        const Failure* pick = nullptr;
+        for (const Failure& f : failures_) {
+            const bool own = f.status != LIBUSB_TRANSFER_CANCELLED;
+            const bool pick_own = pick && pick->status != LIBUSB_TRANSFER_CANCELLED;
+            if (!pick || (own && !pick_own) || (own == pick_own && f.number < pick->number)) pick = &f;
+        }
+        broken_ = describe(*pick);
+        broken_gone_ = pick->status == LIBUSB_TRANSFER_NO_DEVICE;
+    }
+    failures_.clear();
     check_broken();
 }
 

@@ -531,21 +531,14 @@ void GudDisplay::State::open() {
 }
 
 void GudDisplay::State::close() noexcept {
-    if (xfer) {
-        if (xfer_inflight && usb) {
-            libusb_cancel_transfer(xfer);
-            // The callback comes from event handling; wait for it (bounded) before freeing the transfer.
-            const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-            while (!xfer_done && std::chrono::steady_clock::now() < until) {
-                timeval tv{0, 100000};
-                libusb_handle_events_timeout_completed(usb->context(), &tv, &xfer_done);
-            }
-        }
-        if (!xfer_inflight || xfer_done) libusb_free_transfer(xfer);
-        // else: libusb still owns it; leaking it is the only safe choice.
-        xfer = nullptr;
-        xfer_inflight = false;
+    // A transfer still in flight carries the last frame the caller sent: let it finish (wait() is bounded
+    // and cancels on its deadline) rather than cancel it; its error has nobody left to go to.
+    try {
+        wait();
+    } catch (const std::exception&) {
     }
+    if (xfer) libusb_free_transfer(xfer);
+    xfer = nullptr;
     usb.reset();
 }
 
@@ -564,6 +557,7 @@ void GudDisplay::State::bulk(const std::vector<std::uint8_t>& bytes, std::size_t
             return libusb_bulk_transfer(handle(), endpoint, data, static_cast<int>(n), &moved, opt.bulk_timeout_ms);
         });
         counters.data_bytes += static_cast<std::uint64_t>(moved);
+        if (rc == LIBUSB_ERROR_PIPE) libusb_clear_halt(handle(), endpoint);  // else the endpoint stays halted
         if (rc != 0) throw_usb(name, w + " after " + std::to_string(moved) + " bytes", rc);
         if (static_cast<std::size_t>(moved) != n) throw BusError(name + ": " + w + ": short write of " + std::to_string(moved) + " bytes");
         return;
@@ -581,7 +575,7 @@ void GudDisplay::State::bulk(const std::vector<std::uint8_t>& bytes, std::size_t
 }
 
 void GudDisplay::State::wait() {
-    if (!xfer_inflight) return;
+    if (!xfer_inflight || !usb) return;
     const auto t0 = std::chrono::steady_clock::now();
     // libusb times the transfer out itself (bulk_timeout_ms); the deadline is a second line of defence, so a
     // wedged event loop still cannot hang the caller.
@@ -615,6 +609,7 @@ void GudDisplay::State::wait() {
     prev_flush_failed = true;
     if (status == LIBUSB_TRANSFER_COMPLETED)
         throw BusError(name + ": " + xfer_what + ": short write of " + std::to_string(actual) + " bytes");
+    if (status == LIBUSB_TRANSFER_STALL) libusb_clear_halt(handle(), endpoint);  // else the endpoint stays halted
     if (cancelled && loop_rc != 0) throw_usb(name, "libusb_handle_events during " + xfer_what, loop_rc);
     const int err = cancelled ? LIBUSB_ERROR_TIMEOUT : transfer_error(status);
     throw_usb(name, xfer_what + " after " + std::to_string(actual) + " bytes", err);

@@ -225,29 +225,34 @@ std::size_t UsbDevice::control_in(std::uint8_t request_type, std::uint8_t reques
 void UsbDevice::bulk_out(std::uint8_t endpoint, const std::uint8_t* bytes, std::size_t n, unsigned timeout_ms) {
     check_timeout(name_, timeout_ms);
     const auto ep = static_cast<unsigned char>(endpoint & 0x7f);
-    const std::string what = "bulk out ep 0x" + hex4(ep).substr(2) + " of " + std::to_string(n) + " bytes (timeout " +
-                             std::to_string(timeout_ms) + " ms)";
-    if (n > 0x7fffffff) throw BusError(name_ + ": " + what + ": too large");
+    // The message is built only on failure: a frame may be many calls.
+    const auto what = [&] {
+        return "bulk out ep 0x" + hex4(ep).substr(2) + " of " + std::to_string(n) + " bytes (timeout " +
+               std::to_string(timeout_ms) + " ms)";
+    };
+    if (n > 0x7fffffff) throw BusError(name_ + ": " + what() + ": too large");
     Timed t{counters_};
     int moved = 0;
     const int rc = libusb_bulk_transfer(handle_, ep, const_cast<unsigned char*>(bytes), static_cast<int>(n), &moved,
                                         timeout_ms);
-    if (rc != 0) throw_usb(name_, what + " after " + std::to_string(moved), rc);
+    if (rc != 0) throw_usb(name_, what() + " after " + std::to_string(moved), rc);
     if (static_cast<std::size_t>(moved) != n)
-        throw BusError(name_ + ": " + what + ": short write of " + std::to_string(moved) + " bytes");
+        throw BusError(name_ + ": " + what() + ": short write of " + std::to_string(moved) + " bytes");
     t.done(n);
 }
 
 std::size_t UsbDevice::bulk_in(std::uint8_t endpoint, std::uint8_t* bytes, std::size_t n, unsigned timeout_ms) {
     check_timeout(name_, timeout_ms);
     const auto ep = static_cast<unsigned char>(endpoint | 0x80);
-    const std::string what = "bulk in ep 0x" + hex4(ep).substr(2) + " of up to " + std::to_string(n) +
-                             " bytes (timeout " + std::to_string(timeout_ms) + " ms)";
-    if (n > 0x7fffffff) throw BusError(name_ + ": " + what + ": too large");
+    const auto what = [&] {
+        return "bulk in ep 0x" + hex4(ep).substr(2) + " of up to " + std::to_string(n) + " bytes (timeout " +
+               std::to_string(timeout_ms) + " ms)";
+    };
+    if (n > 0x7fffffff) throw BusError(name_ + ": " + what() + ": too large");
     Timed t{counters_};
     int moved = 0;
     const int rc = libusb_bulk_transfer(handle_, ep, bytes, static_cast<int>(n), &moved, timeout_ms);
-    if (rc != 0) throw_usb(name_, what, rc);
+    if (rc != 0) throw_usb(name_, what(), rc);
     t.done(static_cast<std::size_t>(moved));
     return static_cast<std::size_t>(moved);
 }

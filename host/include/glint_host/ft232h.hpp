@@ -22,9 +22,11 @@
 //     in the bridge; at most its 1 KiB FIFO is still to be clocked out, ahead of anything sent later).
 //     delay_ms() waits, then sleeps ms plus the FIFO's drain time (MPSSE cannot time commands).
 //   - Never hangs: every transfer has a timeout (timeout_ms plus the wire time of the transfers queued
-//     ahead of it); libusb is polled with a deadline as well. Errors are BusError naming the transfer and
-//     the timeout; LIBUSB_ERROR_NO_DEVICE / LIBUSB_TRANSFER_NO_DEVICE is DeviceGone. After an error the
-//     bus is broken: every later call throws the same error (open a new Ft232hBus).
+//     ahead of it); libusb is polled with a deadline as well. Errors are BusError naming the transfer (the
+//     earliest failed one of the stream, counting the MPSSE setup as 1) and the timeout;
+//     LIBUSB_ERROR_NO_DEVICE / LIBUSB_TRANSFER_NO_DEVICE is DeviceGone. The other transfers in flight are
+//     cancelled and reaped first. After an error the bus is broken: every later call throws the same
+//     error at once (open a new Ft232hBus).
 //   - Counters: command_bytes / data_bytes are the panel's bytes by D/C; calls are USB transfers (bulk and
 //     control, init included) and in_transfer the time inside libusb. usb_out_bytes() adds the framing.
 #pragma once
@@ -92,7 +94,15 @@ private:
     void poll(std::chrono::steady_clock::time_point deadline);
     void fail_pending();                                  // cancel and reap everything, then throw broken_
     void check_broken() const;
+    bool failing() const { return !broken_.empty() || !failures_.empty(); }
     static void on_transfer(libusb_transfer* xfer);
+    struct Failure {
+        std::uint64_t number;
+        std::size_t len;
+        int status;  // libusb_transfer_status
+        int actual;
+    };
+    std::string describe(const Failure& f) const;
 
     Ft232hOptions opt_;
     UsbDevice usb_;
@@ -108,7 +118,8 @@ private:
     int in_flight_ = 0;
     std::uint64_t submitted_ = 0;  // transfers submitted so far (names them in errors)
     std::uint64_t usb_out_bytes_ = 0;
-    std::string broken_;        // the first error; empty while healthy
+    std::vector<Failure> failures_;  // transfers that came back failed, not yet reported
+    std::string broken_;        // the error reported; empty while healthy
     bool broken_gone_ = false;
 };
 
