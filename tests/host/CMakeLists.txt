@@ -204,3 +204,24 @@ target_compile_definitions(test_stream_costs PRIVATE GLINT_SCENES="${PROJECT_SOU
 glint_warnings(test_stream_costs)
 gtest_discover_tests(test_stream_costs TEST_PREFIX "host.stream_costs." DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "GLINT_REPORT_DIR=${GLINT_REPORT_DIR}")
+
+# ---- glint-stream itself: a run into the emulator, --help, and the errors a user meets first (each must name
+# what is wrong and exit non-zero).
+set(expect ${PROJECT_SOURCE_DIR}/tests/cli/expect_run.cmake)
+set(scene ${PROJECT_SOURCE_DIR}/sim/scenes/standard.toml)
+function(stream_test name code pattern)
+  string(REPLACE ";" "|" command "$<TARGET_FILE:glint-stream>;${ARGN}")
+  add_test(NAME host.stream.${name} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command}" -DCODE=${code} "-DPATTERN=${pattern}" -P ${expect})
+endfunction()
+stream_test(emulator 0 "total: 8 frames: .* bytes/frame .* bus limit .* at 62.50 MHz" ${scene} -t emulator -p st7789_240x240 --spi-hz 62500000 -n 8)
+stream_test(emulator_mono 0 "total: 4 frames" ${scene} -t emulator -p ssd1306_128x64 --dither bayer -n 4 --full)
+set(every_option --transport --panel --rotation --shading --dither --device --gpiochip --dc --reset --backlight --spi-mode
+    --max-transfer --usb-at --dc-pin --reset-pin --backlight-pin --spi-hz --frames --fps-limit --full --window-overhead --reconnect)
+string(REPLACE ";" "&&" every_option "${every_option}")
+stream_test(help 0 "${every_option}" --help)
+stream_test(spidev_absent 1 "gpiochip-none: cannot open|/dev/spidev9.9" ${scene} -t spidev -p st7789_240x240 --device /dev/spidev9.9 --gpiochip gpiochip-none)
+stream_test(ft232h_absent 1 "ft232h 0403:6014: not found" ${scene} -t ft232h -p st7789_240x240)
+stream_test(gud_absent 1 "gud: no device 1d50:614d or 16d0:10a9 found" ${scene} -t gud)
+stream_test(unknown_panel 2 "unknown panel \"st9999\"" ${scene} -t emulator -p st9999)
+stream_test(no_panel 2 "--panel is required" ${scene} -t spidev)
+stream_test(bad_scene 2 "does_not_exist.toml" ${PROJECT_SOURCE_DIR}/tests/data/bad/does_not_exist.toml -t emulator -p st7789_240x240)
