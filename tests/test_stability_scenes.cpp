@@ -493,9 +493,10 @@ TEST(StabilityScenes, MicroscopicScene) {
 // (weights 1/2 and 1/2). The zero normal leaves the ambient term (illumination.hpp); a tiny one must
 // renormalise to a unit ±x, never overflow. Asserted: 1 LSB against the reference off the centre column, the
 // fixed point's centre column exactly the ambient term ka·Ia, nothing outside the range the reference spans.
-// On the centre column the reference may differ by the model's full step (lit / ambient): its double weights
-// leave a residue of ~1e-16 in N, which it renormalises to ±x (sim/render/reference.cpp, normalized() and
-// ref::illuminate test only for exact 0): a discontinuity of the model, as a spot's hard edge is (README).
+// On the centre column the reference's double weights leave a residue of ~1e-16 in N; it treats a normal
+// shorter than 2^-30 (the core's resolution) as zero (sim/render/reference.cpp, interpolated_normal), so it
+// agrees; were it to renormalise the residue, the column could differ by the model's full step (lit /
+// ambient), which the bound on it still allows and the verdict would then call a known issue.
 // Gouraud has unit normals at the vertices only, so no zero: 1 LSB everywhere.
 TEST(StabilityScenes, OppositeVertexNormals) {
     const Scene s = load("opposite_normals.toml");
@@ -537,7 +538,7 @@ TEST(StabilityScenes, OppositeVertexNormals) {
             held = held && centre_not_ambient == 0;
             bound = fmt("1 LSB, 0 mismatches off the centre column; on it: fixed = ambient %d exactly, ≤ the step %d LSB; "
                         "nothing outside the reference's range [%d, %d]", ambient, step, r.min, r.max);
-            known = "the reference's, not the core's: it renormalises the rounding residue (~1e-16) of N = 0 to ±x";
+            if (b.c.max_all() > 1.0) known = "the reference's, not the core's: it renormalises the rounding residue of N = 0";
         }
         const int py = s.height / 2;
         const bool phong = mode == Shading::phong;

@@ -12,6 +12,15 @@
 namespace glint::sim {
 
 namespace {
+// A Phong pixel's normal: the interpolated one renormalised, or zero where interpolation cancelled it (opposite
+// vertex normals). "Cancelled" is below 2^-30, the resolution of the core's q2_30 normals: the double
+// weights leave a residue of ~1e-16 there, which renormalising would turn into an arbitrary unit vector.
+Real3 interpolated_normal(const Real3& n) {
+    return std::sqrt(detail::dot3(n, n)) < 0x1p-30 ? Real3{0, 0, 0} : detail::normalized(n);
+}
+}  // namespace
+
+namespace {
 
 using detail::M3;
 constexpr double pi = 3.14159265358979323846;
@@ -182,7 +191,7 @@ Image render_reference(const Scene& scene, const RenderOptions& options) {
                     for (int k = 0; k < 3; ++k) l[k] = l[k] / c[k].w / s;
                 }
                 const Corner here = blend(l, c);
-                colour[i] = o.shading == Shading::gouraud ? here.colour : clamp01(shade(here.position, detail::normalized(here.normal)));
+                colour[i] = o.shading == Shading::gouraud ? here.colour : clamp01(shade(here.position, interpolated_normal(here.normal)));
             });
         });
     }

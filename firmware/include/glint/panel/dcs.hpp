@@ -14,6 +14,7 @@
 
 #include <cstdint>
 
+#include "glint/panel/driver.hpp"
 #include "glint/panel/encode.hpp"
 #include "glint/panel/panels.hpp"
 #include "glint/panel/window.hpp"
@@ -21,17 +22,17 @@
 namespace glint::panel {
 
 template <typename Bus>
-class Dcs {
+class Dcs : public detail::DriverBase<Dcs<Bus>> {
+    using Base = detail::DriverBase<Dcs<Bus>>;
+    using Base::spec_, Base::map_, Base::scratch_;
+
 public:
+    using Base::write;
     static constexpr Wire wire = Wire::rgb565;
     static constexpr int window_bytes = 11;  // CASET + 4, RASET + 4, RAMWR
 
-    constexpr explicit Dcs(const PanelSpec& spec, Rotation rotation = Rotation::r0)
-        : spec_(&spec), orientation_(Orientation::of(spec, rotation)), map_(address_map(spec, rotation, spec.ram_width, spec.ram_height)) {}
+    constexpr explicit Dcs(const PanelSpec& spec, Rotation rotation = Rotation::r0) : Base(spec, rotation, spec.ram_width, spec.ram_height) {}
 
-    constexpr const PanelSpec& spec() const { return *spec_; }
-    constexpr int width() const { return orientation_.width; }
-    constexpr int height() const { return orientation_.height; }
     constexpr int align_x() const { return 1; }
     constexpr int align_y() const { return 1; }
 
@@ -65,19 +66,10 @@ public:
         detail::command(bus, scratch_, 0x2C, {}, true);
         detail::stream_rgb565(bus, scratch_, src, first_row, r);
     }
-    template <typename Format>
-    constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
-        write(bus, frame, 0, Rect{0, 0, width(), height()});
-    }
 
 private:
     static constexpr std::uint8_t hi(int v) { return static_cast<std::uint8_t>(v >> 8); }
     static constexpr std::uint8_t lo(int v) { return static_cast<std::uint8_t>(v & 0xFF); }
-
-    const PanelSpec* spec_;
-    Orientation orientation_;
-    AddressMap map_;
-    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 
+#include "glint/panel/driver.hpp"
 #include "glint/panel/encode.hpp"
 #include "glint/panel/panels.hpp"
 #include "glint/panel/solomon.hpp"
@@ -22,17 +23,17 @@
 namespace glint::panel {
 
 template <typename Bus>
-class Ssd1306 {
+class Ssd1306 : public detail::DriverBase<Ssd1306<Bus>> {
+    using Base = detail::DriverBase<Ssd1306<Bus>>;
+    using Base::spec_, Base::map_, Base::scratch_;
+
 public:
+    using Base::write;
     static constexpr Wire wire = Wire::mono;
     static constexpr int window_bytes = 6;  // 0x21 + 2, 0x22 + 2
 
-    constexpr explicit Ssd1306(const PanelSpec& spec, Rotation rotation = Rotation::r0)
-        : spec_(&spec), orientation_(Orientation::of(spec, rotation)), map_(address_map(spec, rotation, spec.ram_width, spec.glass_height)) {}
+    constexpr explicit Ssd1306(const PanelSpec& spec, Rotation rotation = Rotation::r0) : Base(spec, rotation, spec.ram_width, spec.glass_height) {}
 
-    constexpr const PanelSpec& spec() const { return *spec_; }
-    constexpr int width() const { return orientation_.width; }
-    constexpr int height() const { return orientation_.height; }
     constexpr int align_x() const { return map_.transpose ? 8 : 1; }
     constexpr int align_y() const { return map_.transpose ? 1 : 8; }
 
@@ -61,16 +62,6 @@ public:
             }
         out.flush();
     }
-    template <typename Format>
-    constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
-        write(bus, frame, 0, Rect{0, 0, width(), height()});
-    }
-
-private:
-    const PanelSpec* spec_;
-    Orientation orientation_;
-    AddressMap map_;
-    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel

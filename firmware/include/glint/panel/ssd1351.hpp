@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "glint/panel/driver.hpp"
 #include "glint/panel/encode.hpp"
 #include "glint/panel/panels.hpp"
 #include "glint/panel/window.hpp"
@@ -19,17 +20,17 @@
 namespace glint::panel {
 
 template <typename Bus>
-class Ssd1351 {
+class Ssd1351 : public detail::DriverBase<Ssd1351<Bus>> {
+    using Base = detail::DriverBase<Ssd1351<Bus>>;
+    using Base::spec_, Base::map_, Base::scratch_;
+
 public:
+    using Base::write;
     static constexpr Wire wire = Wire::rgb565;
     static constexpr int window_bytes = 7;  // 0x15 + 2, 0x75 + 2, 0x5C
 
-    constexpr explicit Ssd1351(const PanelSpec& spec, Rotation rotation = Rotation::r0)
-        : spec_(&spec), orientation_(Orientation::of(spec, rotation)), map_(address_map(spec, rotation, spec.ram_width, spec.ram_height)) {}
+    constexpr explicit Ssd1351(const PanelSpec& spec, Rotation rotation = Rotation::r0) : Base(spec, rotation, spec.ram_width, spec.ram_height) {}
 
-    constexpr const PanelSpec& spec() const { return *spec_; }
-    constexpr int width() const { return orientation_.width; }
-    constexpr int height() const { return orientation_.height; }
     constexpr int align_x() const { return 1; }
     constexpr int align_y() const { return 1; }
 
@@ -58,16 +59,6 @@ public:
         detail::command(bus, scratch_, 0x5C, {}, true);
         detail::stream_rgb565(bus, scratch_, src, first_row, r);
     }
-    template <typename Format>
-    constexpr void write(Bus& bus, const FrameView<Format>& frame) const {
-        write(bus, frame, 0, Rect{0, 0, width(), height()});
-    }
-
-private:
-    const PanelSpec* spec_;
-    Orientation orientation_;
-    AddressMap map_;
-    mutable detail::WireScratch scratch_{};  // the bytes in flight (encode.hpp): the driver outlives its transfers
 };
 
 }  // namespace glint::panel
