@@ -239,14 +239,15 @@ int run(const Options& o) {
         std::uint64_t full_bytes = 0, bytes = 0;
         try {
             if (gud) {
-                const GudSink sink{*gud};
-                NoBus nb;
-                const panel::UpdateStats st = previous && !o.full ? panel::update(sink, nb, previous->view<Rgb565>(), cur.view<Rgb565>(), window_overhead)
-                                                                  : (gud->flush(cur.pixels.data()), panel::UpdateStats{1, 0, 0});
+                if (previous && !o.full) {
+                    NoBus nb;
+                    panel::update(GudSink{*gud}, nb, previous->view<Rgb565>(), cur.view<Rgb565>(), window_overhead);
+                } else {
+                    gud->flush(cur.pixels.data());
+                }
                 gud->wait();
                 full_bytes = static_cast<std::uint64_t>(cur.width * cur.height * 2 + GudSink::window_bytes);
                 bytes = gud->counters().data_bytes + gud->counters().command_bytes;
-                (void)st;
             } else {
                 if (previous && !o.full) {
                     full_bytes = sim::send_update(*bus, *previous, cur, window_overhead).full_bytes;

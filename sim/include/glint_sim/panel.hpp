@@ -53,8 +53,6 @@ struct PanelFrame {
 // The scene as a panel's source frame (see the conventions).
 PanelFrame render_for_panel(const Scene& scene, const panel::PanelSpec& spec, const PanelOptions& options,
                             const RenderOptions& render = {});
-// The logical size of a panel at a rotation.
-inline panel::Orientation orientation(const panel::PanelSpec& spec, panel::Rotation r) { return panel::Orientation::of(spec, r); }
 
 template <panel::Wire W>
 struct SourceFormat;
