@@ -128,3 +128,18 @@ add_subdirectory(host)
 glint_test(test_stability_scenes)
 target_link_libraries(test_stability_scenes PRIVATE glint_render)
 target_compile_definitions(test_stability_scenes PRIVATE GLINT_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/data/stability")
+
+# glint-sim report (issue 8): the Pareto function; the quick report run and its three files checked against each
+# other (rows, bands, fronts, the QEMU counts joined from this build's mcu lines, exit code 2 for bad options).
+glint_test(test_report)
+target_include_directories(test_report PRIVATE ${PROJECT_SOURCE_DIR}/sim/tools)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME report.quick
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/check_report.py --sim $<TARGET_FILE:glint-sim>
+                 --scenes ${PROJECT_SOURCE_DIR}/sim/scenes --out ${CMAKE_CURRENT_BINARY_DIR}/report-quick --mcu-reports ${GLINT_REPORT_DIR})
+set_tests_properties(report.quick PROPERTIES TIMEOUT 300)
+# The accuracy guard: every example scene x mode no worse than tests/baseline/accuracy.csv.
+glint_test(test_regression)
+target_link_libraries(test_regression PRIVATE glint_render)
+target_compile_definitions(test_regression PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes"
+                                                   GLINT_BASELINE="${CMAKE_CURRENT_SOURCE_DIR}/baseline/accuracy.csv")

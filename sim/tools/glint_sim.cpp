@@ -21,6 +21,7 @@
 #include "glint_sim/render.hpp"
 #include "glint_sim/scene.hpp"
 #include "panel_gallery.hpp"
+#include "report.hpp"
 #include "view.hpp"
 
 namespace {
@@ -299,6 +300,10 @@ int main(int argc, char** argv) {
     view->add_option("--shading", view_opt.shading, "start with every object flat, gouraud or phong (keys F, G, P)");
     view->add_option("--pause-at", view_opt.pause_at, "animate frames 0..K, then hold frame K and print \"SHOWING frame K\"");
 
+    // report: options are checked by run_report (exit code 2 with a message), unknown ones included.
+    glint::sim::report::Options report_opt;
+    CLI::App* report = glint::sim::report::add_command(app, report_opt);
+
     CLI11_PARSE(app, argc, argv);
     try {
         if (*render) {
@@ -318,6 +323,7 @@ int main(int argc, char** argv) {
         if (*gallery) return run_gallery(manifest, gallery_out);
         if (*panels) return glint::sim::run_panel_gallery(panels_scene, panels_out, panels_frame);
         if (*view) return glint::sim::run_view(view_opt);
+        if (*report) return glint::sim::report::run_report(report_opt, report->remaining());
         if (*bake) {
             glint::sim::BakeOptions opt;
             opt.frames = bake_frames;

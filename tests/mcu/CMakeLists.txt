@@ -3,7 +3,8 @@
 # for ARMv7-M (Cortex-M3) and ARMv6-M (Cortex-M0+ code, counted on QEMU's M3 core), each frame's checksum
 # equal to the host's. The figures go to the reports (group "mcu") and from there into the README.
 #
-#   mcu.<cpu>.<config>   one benchmark image under -icount; fails on a checksum that differs from the host's
+#   mcu.<cpu>.<config>   one benchmark image under -icount; fails on a checksum that differs from the host's, or
+#                        on more instructions per frame than 1.05 x tests/baseline/mcu.csv's (the regression guard)
 find_program(GLINT_QEMU_ARM qemu-system-arm REQUIRED)
 find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -61,19 +62,29 @@ foreach(cpu cortex-m3 cortex-m0plus)
     list(GET f 0 name)
     list(GET f 1 scene)
     list(GET f 2 shading)
+    list(GET f 3 options)
     list(GET f 4 label)
+    # Baked without --depth-buffer the standard scene has none (a single convex culled object).
+    set(depth none)
+    if(options MATCHES "--depth-buffer")
+      set(depth z)
+    endif()
     # The whole frame in RAM, and the same in bands of 16 rows (its checksum taken band by band).
     foreach(variant "" "_band16")
       set(kind "whole frame")
+      set(band 0)
       if(variant)
         set(kind "bands of 16 rows")
+        set(band 16)
       endif()
       add_test(NAME mcu.${cpu}.${name}${variant}
                COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/mcu_bench.py --qemu ${GLINT_QEMU_ARM}
                        --elf ${dir}/firmware/apps/bench_${name}${variant}.elf --sim $<TARGET_FILE:glint-sim>
                        --scene ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml --shading ${shading} --nm ${GLINT_ARM_NM}
                        --core "${core_${cpu}}" --config "${label}" --frame-kind "${kind}"
-                       --report ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.txt --timeout 300)
+                       --report ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.txt --timeout 300
+                       --csv ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.csv --cpu ${cpu} --name ${name}${variant}
+                       --band ${band} --depth ${depth} --baseline ${PROJECT_SOURCE_DIR}/tests/baseline/mcu.csv)
       set_tests_properties(mcu.${cpu}.${name}${variant} PROPERTIES TIMEOUT 400)
     endforeach()
   endforeach()
