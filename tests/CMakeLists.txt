@@ -129,6 +129,9 @@ glint_test(test_stability_scenes)
 target_link_libraries(test_stability_scenes PRIVATE glint_render)
 target_compile_definitions(test_stability_scenes PRIVATE GLINT_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/data/stability")
 
+# Fuzzing (issue 8): the fuzz targets replay their corpora and regression inputs; a bounded libFuzzer run (clang).
+add_subdirectory(fuzz)
+
 # glint-sim report (issue 8): the Pareto function; the quick report run and its three files checked against each
 # other (rows, bands, fronts, the QEMU counts joined from this build's mcu lines, exit code 2 for bad options).
 glint_test(test_report)

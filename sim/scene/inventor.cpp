@@ -85,7 +85,7 @@ private:
         const std::size_t at = pos_;
         const float f = std::bit_cast<float>(u32(what));
         if (!std::isfinite(f)) fail(at, what + " is not a finite number");
-        return f;  // exact: every float is a double
+        return static_cast<double>(f);  // exact: every float is a double
     }
 
     std::string str(const std::string& what) {
@@ -208,6 +208,9 @@ private:
 std::vector<BezierPatch> read_inventor_patches(const std::string& path) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory, not a patch file");
+    // Like an OBJ file (scene_loader.cpp): a device or a pipe (/dev/zero, /dev/stdin) would be read forever.
+    if (fs::exists(path, ec) && !fs::is_regular_file(path, ec))
+        throw std::runtime_error(path + ": not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error(path + (fs::exists(path, ec) ? ": cannot open the file" : ": no such file"));
     const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -150,6 +150,9 @@ private:
         for (std::size_t i = 1; i < t.size(); ++i) {
             double x = 0;
             if (!parse_real(t[i], x)) fail(path_, number, kw, quoted(t[i]) + " is not a finite number");
+            // tinyobjloader stores single precision: a larger magnitude would become infinite there.
+            if (std::fabs(x) > static_cast<double>(std::numeric_limits<float>::max()))
+                fail(path_, number, kw, quoted(t[i]) + " is out of range: OBJ numbers are read in single precision");
         }
     }
 

@@ -151,7 +151,16 @@ constexpr int clip_triangle(const Projection& p, const ClipVertex (&in)[3], Clip
             const ClipVertex& b = buf[cur][(i + 1) % n];
             const std::int64_t sa = detail::plane_distance(a, k, near, far), sb = detail::plane_distance(b, k, near, far);
             if (sa >= 0) buf[1 - cur][m++] = a;
-            if ((sa >= 0) != (sb >= 0)) buf[1 - cur][m++] = detail::lerp(a, b, detail::crossing(sa, sb));
+            if ((sa >= 0) != (sb >= 0)) {
+                ClipVertex v = detail::lerp(a, b, detail::crossing(sa, sb));
+                // On the near or far plane exactly: the interpolation rounds, and with a tiny near (a few raw
+                // units) it could land at w = d = 0, which the perspective correction divides by.
+                if (k < 2) {
+                    v.d = k == 0 ? near : far;
+                    if (p.perspective) v.w = v.d;
+                }
+                buf[1 - cur][m++] = v;
+            }
         }
         cur = 1 - cur;
         n = m;

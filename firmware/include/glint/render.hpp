@@ -324,7 +324,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             if (correct) {
                 std::int64_t wmin = clip[0]->w;
                 for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
-                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping
+                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping (geometry.hpp)
             }
             rasterize<0, true, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [&](const Fragment& fr) {
                 q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
