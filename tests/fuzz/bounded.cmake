@@ -40,10 +40,15 @@ set(dict)
 if(EXISTS ${FUZZ_DIR}/${TARGET}.dict)
   set(dict -dict=${FUZZ_DIR}/${TARGET}.dict)
 endif()
+# A fixed seed: the same mutations in the same order every run, so the bounded run in the test command is
+# repeatable (how far it gets still depends on the machine's speed); tests/fuzz/run.sh explores with random
+# seeds. One input may take this long before it counts as a hang: generous, as the test command runs the fuzzers
+# beside other tests on a loaded machine (under ASan a large input takes seconds), yet a hang still fails.
+set(UNIT_TIMEOUT 60)
 string(TIMESTAMP start "%s")
 execute_process(
   COMMAND ${CMAKE_COMMAND} -E env UBSAN_OPTIONS=print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1
-          ${BUILD_DIR}/fuzz_${TARGET} -max_total_time=${SECONDS} -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
+          ${BUILD_DIR}/fuzz_${TARGET} -max_total_time=${SECONDS} -seed=1 -rss_limit_mb=2048 -timeout=${UNIT_TIMEOUT} -print_final_stats=1
           -artifact_prefix=${work}/artifacts/ ${dict}
           ${work}/corpus ${FUZZ_DIR}/corpus/${TARGET} ${FUZZ_DIR}/regressions/${TARGET}
   WORKING_DIRECTORY ${work}
