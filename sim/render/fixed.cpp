@@ -12,19 +12,6 @@ namespace glint::sim {
 
 namespace detail {
 
-// Keeps the shaded colour itself (u1_15 per channel) so the host can derive every pixel format from it.
-struct Capture {
-    static constexpr int bytes = 6;
-    static void store(std::uint8_t* p, Rgb<u1_15> c) {
-        const std::uint16_t v[3] = {c.r.raw, c.g.raw, c.b.raw};
-        std::memcpy(p, v, sizeof v);
-    }
-    static Rgb<u1_15> load(const std::uint8_t* p) {
-        std::uint16_t v[3];
-        std::memcpy(v, p, sizeof v);
-        return {u1_15::from_raw(v[0]), u1_15::from_raw(v[1]), u1_15::from_raw(v[2])};
-    }
-};
 
 // Calls fn with the core's pixel format type of f (a value of it: the formats are empty structs).
 template <typename Fn>

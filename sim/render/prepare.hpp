@@ -2,6 +2,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -58,5 +60,19 @@ double dot3(const Real3& a, const Real3& b);
 Real3 cross3(const Real3& a, const Real3& b);
 Real3 normalized(const Real3& a);
 M3 inverse_transpose(const M3& m);
+
+// Keeps the shaded colour itself (u1_15 per channel) so the host can derive every pixel format from it.
+struct Capture {
+    static constexpr int bytes = 6;
+    static void store(std::uint8_t* p, Rgb<u1_15> c) {
+        const std::uint16_t v[3] = {c.r.raw, c.g.raw, c.b.raw};
+        std::memcpy(p, v, sizeof v);
+    }
+    static Rgb<u1_15> load(const std::uint8_t* p) {
+        std::uint16_t v[3];
+        std::memcpy(v, p, sizeof v);
+        return {u1_15::from_raw(v[0]), u1_15::from_raw(v[1]), u1_15::from_raw(v[2])};
+    }
+};
 
 }  // namespace glint::sim::detail

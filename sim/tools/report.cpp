@@ -176,18 +176,7 @@ std::string normals_text(const Scene& s) {
 // Drawing: the fixed-point core into the scene's pixel format (timed) or into the shaded colour itself
 // (Capture, as render_fixed keeps it: to assert that bands and the missing z-buffer change nothing).
 
-struct Capture {
-    static constexpr int bytes = 6;
-    static void store(std::uint8_t* p, Rgb<u1_15> c) {
-        const std::uint16_t v[3] = {c.r.raw, c.g.raw, c.b.raw};
-        std::memcpy(p, v, sizeof v);
-    }
-    static Rgb<u1_15> load(const std::uint8_t* p) {
-        std::uint16_t v[3];
-        std::memcpy(v, p, sizeof v);
-        return {u1_15::from_raw(v[0]), u1_15::from_raw(v[1]), u1_15::from_raw(v[2])};
-    }
-};
+using detail::Capture;
 
 struct Buffers {
     std::vector<std::uint8_t> pixels;
