@@ -7,6 +7,7 @@
 #include <string>
 
 #include "glint/pixel_format.hpp"
+#include "glint/raster.hpp"
 #include "glint_sim/render.hpp"
 #include "glint_sim/scene.hpp"
 
@@ -75,7 +76,7 @@ void stepped_matches_store() {
         const Rgb<u1_15> c{u1_15::from_raw(static_cast<std::uint16_t>(rng() % 32769)), u1_15::from_raw(static_cast<std::uint16_t>(rng() % 32769)),
                            u1_15::from_raw(static_cast<std::uint16_t>(rng() % 32769))};
         std::uint32_t acc[Format::stepped_channels];
-        for (int k = 0; k < Format::stepped_channels; ++k) acc[k] = Format::stepped_value(k, c) << 14;
+        for (int k = 0; k < Format::stepped_channels; ++k) acc[k] = (Format::stepped_value(k, c) << 14) + glint::detail::step_round;
         std::uint8_t a[Format::bytes], b[Format::bytes];
         Format::store_stepped(a, acc);
         Format::store(b, c);

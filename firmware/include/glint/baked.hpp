@@ -16,6 +16,7 @@
 #include <type_traits>
 
 #include "glint/features.hpp"
+#include "glint/detail/fill.hpp"
 #include "glint/render.hpp"
 
 namespace glint {
@@ -60,7 +61,7 @@ constexpr void render_baked(int frame, const RenderTarget<typename Scene::format
 
 // Fills the frame with the scene's background and the depth buffer with "far".
 // Word by word where the frame allows (pixels of 1, 2 or 4 bytes, rows of whole words, a word-aligned
-// frame): a 240 x 240 RGB565 frame is 28,800 word stores.
+// frame), four words per store instruction on Cortex-M (detail/fill.hpp).
 template <typename Scene>
 constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
     constexpr int bytes = Scene::format::bytes;
@@ -76,14 +77,10 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
         for (std::size_t b = 0; b < 4; ++b) pattern[b] = px[b % static_cast<std::size_t>(bytes)];
         std::uint32_t w = 0;
         __builtin_memcpy(&w, pattern, 4);
-        for (int y = 0; y < f.height; ++y) {
-            auto* p = reinterpret_cast<std::uint32_t*>(f.at(0, y));
-            auto* const end = p + row / 4;
-#ifndef __OPTIMIZE_SIZE__
-            for (; end - p >= 8; p += 8)  // eight stores a turn: STM on Cortex-M (not in -Os builds)
-                p[0] = p[1] = p[2] = p[3] = p[4] = p[5] = p[6] = p[7] = w;
-#endif
-            for (; p < end; ++p) *p = w;
+        if (f.stride == row) {  // rows back to back: one run
+            detail::fill_words(reinterpret_cast<std::uint32_t*>(f.pixels), static_cast<std::size_t>(row / 4) * static_cast<std::size_t>(f.height), w);
+        } else {
+            for (int y = 0; y < f.height; ++y) detail::fill_words(reinterpret_cast<std::uint32_t*>(f.at(0, y)), static_cast<std::size_t>(row / 4), w);
         }
     } else {
         for (int y = 0; y < f.height; ++y)
@@ -94,11 +91,8 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
         const int n = f.width * f.height;
         int i = 0;
         if (words && reinterpret_cast<std::uintptr_t>(target.depth) % 4 == 0) {  // two depths per word
-            auto* w = reinterpret_cast<std::uint32_t*>(target.depth);
-#ifndef __OPTIMIZE_SIZE__
-            for (; i + 16 <= n; i += 16, w += 8) w[0] = w[1] = w[2] = w[3] = w[4] = w[5] = w[6] = w[7] = 0xFFFFFFFFu;
-#endif
-            for (; i + 2 <= n; i += 2) *w++ = 0xFFFFFFFFu;
+            detail::fill_words(reinterpret_cast<std::uint32_t*>(target.depth), static_cast<std::size_t>(n / 2), 0xFFFFFFFFu);
+            i = n - n % 2;
         }
         for (; i < n; ++i) target.depth[i] = 0xFFFF;
     }

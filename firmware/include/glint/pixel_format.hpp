@@ -8,9 +8,9 @@
 //     in native byte order in memory (the panel drivers send it big-endian); Rgb565Be stores the wire's
 //     big-endian order, for frames and bands sent as they are.
 //   - Stepped in the format's own levels (optional; Gouraud uses it): `stepped_channels` (3, or 1 for grey),
-//     `stepped_value(k, c)`, channel k of colour c in 1/256 of a level (at most 2^16), and
-//     `store_stepped(p, acc)` from the rasterizer's accumulators (14 fraction bits below that unit): a level is
-//     (acc + 2^13 + 2^21) >> 22, which is round(round(acc / 2^14) / 256) in one addition and one shift. The
+//     `stepped_value(k, c)`, channel k of colour c in 1/256 of a level plus half a level (at most 2^16), and
+//     `store_stepped(p, acc)` from the rasterizer's accumulators (14 fraction bits below that unit, half a unit
+//     added by the rasterizer): a level is acc >> 22, which is round(round(acc / 2^14) / 256) in one shift. The
 //     colour is interpolated in level units and rounded once; store() of an interpolated u1_15 colour rounds
 //     twice, so the two can differ by a level where a value falls within 2^-9 of a half.
 //   - Grey uses Rec. 601 luma weights in 8.8 fixed point: (77 r + 150 g + 29 b) / 256. Grey8 stores
@@ -35,13 +35,16 @@ constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) { return (u
 constexpr u1_15 expand_channel(std::uint32_t v, std::uint32_t max) {
     return u1_15::from_raw(static_cast<std::uint16_t>((v * 32768u + max / 2) / max));
 }
-// Channel value c (u1_15, at most 1) in 1/256 of the levels 0..max: round(256 · max · c).
-constexpr std::uint32_t stepped_channel(u1_15 c, std::uint32_t max) { return (unit_raw(c) * max + 64u) >> 7; }
+// Half a level in 1/256 of a level: stepped values carry it, so that a level is a plain shift.
+inline constexpr std::uint32_t half_level = 128;
+// Channel value c (u1_15, at most 1) in 1/256 of the levels 0..max, with half a level added:
+// round(256 · max · c) + 128.
+constexpr std::uint32_t stepped_channel(u1_15 c, std::uint32_t max) { return ((unit_raw(c) * max + 64u) >> 7) + half_level; }
 // A level from a stepped accumulator (see the conventions). The rasterizer keeps interpolated values within
 // their corners' range (raster.hpp), so the level never exceeds max: said to the compiler, and checked by the
 // sanitizer build (-fsanitize=unreachable).
 constexpr std::uint32_t stepped_level(std::uint32_t acc, std::uint32_t max) {
-    const std::uint32_t level = (acc + (1u << 13) + (1u << 21)) >> 22;
+    const std::uint32_t level = acc >> 22;
     if (level > max) __builtin_unreachable();
     return level;
 }
@@ -132,9 +135,9 @@ struct Grey8 {
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(luma(c), 255));
     }
-    // Luma is linear in the colour: it is interpolated itself, in 1/256 of a level of 0..max.
+    // Luma is linear in the colour: it is interpolated itself, in 1/256 of a level of 0..max (plus half a level).
     static constexpr std::uint32_t stepped_luma(Rgb<u1_15> c, std::uint32_t max) {
-        return (weighted(c) * max + 16384u) >> 15;  // < 2^31
+        return ((weighted(c) * max + 16384u) >> 15) + detail::half_level;  // < 2^16
     }
     static constexpr int stepped_channels = 1;
     static constexpr std::uint32_t stepped_value(int, Rgb<u1_15> c) { return stepped_luma(c, 255); }

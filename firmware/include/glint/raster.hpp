@@ -65,7 +65,8 @@ struct BasicFragment {
                                  // when the weights were asked for
     std::uint16_t z;
     std::uint32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, with 14 fraction bits
-                                                                                // below their raw units (round: (v + 2^13) >> 14)
+                                                                                // below their raw units and half a unit added:
+                                                                                // rounded to a raw unit, v >> 14
 };
 using Fragment = BasicFragment<0>;
 
@@ -144,6 +145,7 @@ struct EdgeWalker {
 };
 
 inline constexpr int step_bits = 14;
+inline constexpr std::uint32_t step_round = 1u << (step_bits - 1);  // in every stepped value: a raw unit is acc >> step_bits
 inline constexpr int anchor_rows = 16;  // see rasterize_in: bands of a multiple of it equal the whole frame
 
 // Whether the 32-bit walk fits: coordinates relative to the bounding box below 2^14 (products below 2^29).
@@ -215,7 +217,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
         const std::int32_t a0 = k == 0 ? v[0].z : values[k - 1][0];
         d1[k] = (k == 0 ? v[1].z : values[k - 1][1]) - a0;
         d2[k] = (k == 0 ? v[2].z : values[k - 1][2]) - a0;
-        base[k] = static_cast<std::uint32_t>(a0) << step_bits;
+        base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
         gx[k] = d1[k] * n1_dx + d2[k] * n2_dx;
         gy[k] = d1[k] * n1_dy + d2[k] * n2_dy;
         const std::int64_t s = inv_area.scale(gx[k], step_bits);
@@ -229,14 +231,20 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             acc[k] = base[k] + static_cast<std::uint32_t>(round_shift(d1[k] * l1 + d2[k] * l2, 30 - step_bits));
     };
 
-    // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it.
+    // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it. The
+    // walkers are kept as the left and the right edge (the short one changes at the middle vertex).
     const bool long_left = (I{mid.x} - I{top.x}) * (I{bot.y} - I{top.y}) - (I{bot.x} - I{top.x}) * (I{mid.y} - I{top.y}) > 0;
-    EdgeWalker<I> long_edge, short_edge;
+    EdgeWalker<I> lw, rw;
     I y = static_cast<I>(16 * (row - oy) + 8);
-    long_edge.start(top, bot, y);
     bool upper = y < mid.y;  // the short edge in use: top -> mid, then mid -> bottom
-    if (upper) short_edge.start(top, mid, y);
-    else short_edge.start(mid, bot, y);
+    const ScreenVertex &short_top = upper ? top : mid, &short_bottom = upper ? mid : bot;
+    if (long_left) {
+        lw.start(top, bot, y);
+        rw.start(short_top, short_bottom, y);
+    } else {
+        lw.start(short_top, short_bottom, y);
+        rw.start(top, bot, y);
+    }
 
     // The value at the left edge's pixel, and its change per row for a step of qs and of qs + 1 columns.
     // Each rounded step is within 1.5 units (of 2^-14 raw) while it is below 2^29 units (the qs + 1 step
@@ -251,18 +259,18 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     std::uint32_t left[N], inc[2][N];
     bool steep_row[N] = {};
     bool any_steep = false;
-    auto follow = [&](const EdgeWalker<I>& e) {
-        exact(left, 16 * std::int64_t{e.q} + 8, y);
+    auto follow = [&](I q, I qs) {  // the left edge's column and its step (by value: the walkers stay in registers)
+        exact(left, 16 * std::int64_t{q} + 8, y);
         any_steep = false;
         for (std::size_t k = 0; k < N; ++k) {
-            const std::int64_t s = inv_area.scale(gy[k] + std::int64_t{e.qs} * gx[k], step_bits);
+            const std::int64_t s = inv_area.scale(gy[k] + std::int64_t{qs} * gx[k], step_bits);
             steep_row[k] = steep_x[k] || s >= steep || -s >= steep;  // the qs + 1 step differs by sx
             any_steep = any_steep || steep_row[k];
             inc[0][k] = static_cast<std::uint32_t>(s);
             inc[1][k] = inc[0][k] + sx[k];
         }
     };
-    follow(long_left ? long_edge : short_edge);
+    follow(lw.q, lw.qs);
 
     // A local copy of the shading functor: what it captures by value can stay in registers across the
     // pixel stores (which, through uint8_t pointers, may alias anything reached by reference).
@@ -270,8 +278,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     std::uint16_t* zrow = Depth && depth != nullptr ? depth + (row - win.row_begin) * win.width : nullptr;
     BasicFragment<Stepped> f;  // filled before each call (l1, l2 only with the weights)
     for (;;) {
-        I c0 = (long_left ? long_edge : short_edge).q + ox_i;  // |x| < 2^20: fits I
-        I c1 = (long_left ? short_edge : long_edge).q + ox_i;
+        I c0 = lw.q + ox_i;  // |x| < 2^20: fits I
+        I c1 = rw.q + ox_i;
         if (c1 > win.width) c1 = static_cast<I>(win.width);
         if (c0 < c1 && c1 > 0) {
             std::uint32_t acc[N];
@@ -288,13 +296,22 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
                 n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, y));
             }
             f.y = row;
-            // The span, with the depth test or without (decided once per span, not per pixel).
+            // The span, with the depth test or without (decided once per span, not per pixel). The steps and
+            // accumulators are copied into locals whose address is never taken, so they stay in registers
+            // across the pixel stores (which, through uint8_t pointers, may alias anything addressable).
             auto span = [&](auto with_depth) {
                 constexpr bool test = decltype(with_depth)::value;
+                std::uint32_t a[N], s[N];
+#pragma GCC unroll 8
+                for (std::size_t k = 0; k < N; ++k) {
+                    a[k] = acc[k];
+                    s[k] = sx[k];
+                }
+                std::uint16_t* const z = zrow;
                 for (int c = static_cast<int>(c0); c < static_cast<int>(c1); ++c) {
-                    const auto z16 = static_cast<std::uint16_t>((acc[0] + (1u << (step_bits - 1))) >> step_bits);
-                    if (!test || z16 < zrow[c]) {
-                        if (test) zrow[c] = z16;
+                    const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
+                    if (!test || z16 < z[c]) {
+                        if (test) z[c] = z16;
                         f.x = c;
                         f.z = z16;
                         if constexpr (Weights) {
@@ -302,11 +319,11 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
                             f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
                         }
 #pragma GCC unroll 8
-                        for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = acc[k];
+                        for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = a[k];
                         pixel(static_cast<const BasicFragment<Stepped>&>(f));
                     }
 #pragma GCC unroll 8
-                    for (std::size_t k = 0; k < N; ++k) acc[k] += sx[k];
+                    for (std::size_t k = 0; k < N; ++k) a[k] += s[k];
                     if constexpr (Weights) {
                         n1 += static_cast<I>(n1_dx);
                         n2 += static_cast<I>(n2_dx);
@@ -319,28 +336,31 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
         if (++row >= row_end) return;
         y += 16;
         if (Depth && zrow != nullptr) zrow += win.width;
-        long_edge.next();
-        short_edge.next();
+        lw.next();
+        rw.next();
         if (upper && y >= mid.y) {
             upper = false;
-            short_edge.start(mid, bot, y);
-            if (!long_left) {
-                follow(short_edge);
+            if (long_left) {
+                rw.start(mid, bot, y);
+            } else {
+                lw.start(mid, bot, y);
+                follow(lw.q, lw.qs);
                 continue;
             }
         }
-        const EdgeWalker<I>& le = long_left ? long_edge : short_edge;
         if ((row & (anchor_rows - 1)) == 0) {  // rows >= 0: a multiple of anchor_rows (a power of two)
-            exact(left, 16 * std::int64_t{le.q} + 8, y);
+            exact(left, 16 * std::int64_t{lw.q} + 8, y);
         } else if (any_steep) {
             std::uint32_t e[N];
-            exact(e, 16 * std::int64_t{le.q} + 8, y);
-            const std::uint32_t(&step)[N] = inc[le.carry ? 1 : 0];
+            exact(e, 16 * std::int64_t{lw.q} + 8, y);
+            const std::uint32_t(&step)[N] = inc[lw.carry ? 1 : 0];
             for (std::size_t k = 0; k < N; ++k) left[k] = steep_row[k] ? e[k] : left[k] + step[k];
-        } else {
-            const std::uint32_t(&step)[N] = inc[le.carry ? 1 : 0];
+        } else if (lw.carry) {
 #pragma GCC unroll 8
-            for (std::size_t k = 0; k < N; ++k) left[k] += step[k];
+            for (std::size_t k = 0; k < N; ++k) left[k] += inc[1][k];
+        } else {
+#pragma GCC unroll 8
+            for (std::size_t k = 0; k < N; ++k) left[k] += inc[0][k];
         }
     }
 }

@@ -93,7 +93,7 @@ struct ColourSteps {
     static constexpr std::uint32_t stepped_value(int k, Rgb<u1_15> c) { return c[static_cast<std::size_t>(k)].raw; }
     static constexpr void store_stepped(std::uint8_t* p, const std::uint32_t (&acc)[3]) {
         auto channel = [](std::uint32_t a) {
-            const std::uint32_t x = (a + (1u << (step_bits - 1))) >> step_bits;
+            const std::uint32_t x = a >> step_bits;  // the rasterizer's rounding bias included
             if (x > 32768u) __builtin_unreachable();
             return u1_15::from_raw(static_cast<std::uint16_t>(x));
         };
@@ -161,6 +161,9 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
     auto outside_rows = [lo, hi](std::int32_t y0, std::int32_t y1, std::int32_t y2) {
         return (y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo);
     };
+    // An unclipped triangle's vertices are its corners: identity weights, set once (only w changes).
+    ClipVertex unclipped[3];
+    for (int k = 0; k < 3; ++k) unclipped[k].b[k] = q2_30::one();
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
         const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
@@ -192,13 +195,9 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             if (need_face_normal) face = detail::normalize_raw<q2_30>(cross.x, cross.y, cross.z, 0).direction;
         }
         if (inside) {
-            ClipVertex cv[3];
-            const ClipVertex* clip[3] = {&cv[0], &cv[1], &cv[2]};
+            const ClipVertex* clip[3] = {&unclipped[0], &unclipped[1], &unclipped[2]};
             const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
-            for (int k = 0; k < 3; ++k) {
-                cv[k].w = v[k]->w;
-                cv[k].b[k] = q2_30::one();
-            }
+            for (int k = 0; k < 3; ++k) unclipped[k].w = v[k]->w;
             fn(t, face, clip, sv);
             continue;
         }

@@ -1,0 +1,28 @@
+// glint/detail/fill.hpp — filling memory with a 32-bit pattern, the cost of clearing a frame.
+//
+// Conventions
+//   - fill_words(p, n, w): n words at p (word-aligned) set to w. On Cortex-M four words go out per STM
+//     instruction (both ARMv6-M and ARMv7-M have STMIA with low registers), 8 words per turn of the loop:
+//     a 240 x 240 RGB565 frame (28,800 words) costs about 14,400 instructions instead of 86,000 for a loop of
+//     single stores. Elsewhere, and in -Os builds (size first), a plain loop the compiler vectorises or keeps small.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace glint::detail {
+
+inline void fill_words(std::uint32_t* p, std::size_t n, std::uint32_t w) {
+#if defined(__arm__) && defined(__thumb__) && !defined(__OPTIMIZE_SIZE__)
+    // Fixed low registers, so that the register list is ascending (what STM stores in order anyway).
+    register std::uint32_t a asm("r0") = w;
+    register std::uint32_t b asm("r1") = w;
+    register std::uint32_t c asm("r2") = w;
+    register std::uint32_t d asm("r3") = w;
+    for (; n >= 8; n -= 8)
+        asm volatile("stmia %0!, {%1, %2, %3, %4}\n\tstmia %0!, {%1, %2, %3, %4}" : "+l"(p) : "l"(a), "l"(b), "l"(c), "l"(d) : "memory");
+#endif
+    for (; n > 0; --n) *p++ = w;
+}
+
+}  // namespace glint::detail
