@@ -14,14 +14,13 @@
 //     row. A triangle whose bounding box is under 1024 pixels on each side is walked in 32-bit integers
 //     relative to its box (one instruction per division on Cortex-M3); wider ones, which only clipping to the
 //     guard band produces, in 64-bit (the `Wide` path, compiled only when the scene can have them).
-//   - Interpolation is linear in screen space, as in the lecture: stepped along the left edge from row to row,
-//     then along the scanline, one 32-bit addition per attribute per pixel. Stepped values carry 14 fraction
-//     bits below their raw unit (attributes within 0 .. 2^16 raw units: depth, u1_15 colours); a span that
-//     starts clipped at the left border starts from the exact value, and the walk takes the exact values again
-//     every 16 rows. The steps are rounded once per triangle: across an image up to 4096 pixels wide the
-//     drift stays below 0.4 raw units, so a value rounded to its raw unit stays within its vertices' range
-//     (no clamping per pixel). Accumulators are
-//     unsigned, so the steps wrap without undefined behaviour.
+//   - Interpolation is linear in screen space, as in the lecture: each attribute is a plane over the screen,
+//     stepped down a column from row to row and then along the scanline, one 32-bit addition per attribute
+//     per pixel. Stepped values carry 14 fraction bits below their raw unit and half a unit added (attributes
+//     within 0 .. 2^16 raw units: depth, colours in the pixel format's levels); the walk takes the exact values
+//     again every 16 rows. The steps are rounded once per triangle and a value stays within 0.15 raw units of
+//     the exact one, so rounded to its raw unit it stays within its vertices' range (no clamping per pixel).
+//     Accumulators are unsigned, so the steps wrap without undefined behaviour.
 //   - Weights (for attributes that are not stepped): λ1 = n1/A, λ2 = n2/A in q2_30, where n1, n2 are twice the
 //     sub-triangles' areas (exact integers, stepped per pixel) and A twice the triangle's; one reciprocal per
 //     triangle, two products per pixel.
@@ -32,9 +31,10 @@
 //     bit (the stepped values restart from exact ones on rows that are multiples of 16, so every value is a
 //     function of the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
-//   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps) and up to six 32-bit
-//     divisions (the edges); per row two edge steps and one addition per attribute, every 16th row the
-//     exact values; per pixel the depth test and one addition per stepped attribute.
+//   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps), up to six 32-bit
+//     divisions (the edges) and two scalings per attribute (its steps); per row two edge steps and one
+//     multiply-add per attribute, every 16th row the exact values; per pixel the depth test and one addition
+//     per stepped attribute.
 #pragma once
 
 #include <cstddef>
@@ -157,6 +157,59 @@ constexpr bool fits_narrow_walk(const ScreenVertex (&v)[3]) {
     return extent(v[0].x, v[1].x, v[2].x) < (1 << 14) - 32 && extent(v[0].y, v[1].y, v[2].y) < (1 << 14) - 32;
 }
 
+// One span: pixels [c0, c1) of a row, from the values `start` (accumulators of raw units with 14 fraction
+// bits) stepping by `step` per pixel; the accumulators and steps are locals whose address is never taken,
+// so they stay in registers across the pixel stores (which, through uint8_t pointers, may alias anything
+// addressable).
+template <int Stepped, bool Weights, bool Test, typename I>
+struct SpanArgs {
+    static constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
+    std::uint32_t start[N];
+    const std::uint32_t* step;
+    int row, c0, c1;
+    std::uint16_t* zrow;        // the row's depths (with Test)
+    I n1, n2;                   // with Weights: twice the sub-triangle areas at (c0, row), and their steps
+    I n1_dx, n2_dx;
+    const Reciprocal* inv_area;
+};
+template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
+[[gnu::always_inline]] constexpr void draw_span(const SpanArgs<Stepped, Weights, Test, I>& s, Shade& shade) {
+    constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
+    Shade pixel = shade;  // what it captures by value stays in registers across the pixel stores
+    std::uint32_t a[N], st[N];
+#pragma GCC unroll 8
+    for (std::size_t k = 0; k < N; ++k) {
+        a[k] = s.start[k];
+        st[k] = s.step[k];
+    }
+    I n1 = s.n1, n2 = s.n2;
+    std::uint16_t* const z = s.zrow;
+    const int c1 = s.c1;  // a local: the pixel stores may alias s
+    BasicFragment<Stepped> f;
+    f.y = s.row;
+    for (int c = s.c0; c < c1; ++c) {
+        const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
+        if (!Test || z16 < z[c]) {
+            if (Test) z[c] = z16;
+            f.x = c;
+            f.z = z16;
+            if constexpr (Weights) {
+                f.l1 = q2_30::from_raw(static_cast<std::int32_t>(s.inv_area->scale(n1, 30)));
+                f.l2 = q2_30::from_raw(static_cast<std::int32_t>(s.inv_area->scale(n2, 30)));
+            }
+#pragma GCC unroll 8
+            for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = a[k];
+            pixel(static_cast<const BasicFragment<Stepped>&>(f));
+        }
+#pragma GCC unroll 8
+        for (std::size_t k = 0; k < N; ++k) a[k] += st[k];
+        if constexpr (Weights) {
+            n1 += s.n1_dx;
+            n2 += s.n2_dx;
+        }
+    }
+}
+
 template <int Stepped, bool Weights, bool Depth, typename I, typename Shade>
 constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                             Shade& shade) {
@@ -205,30 +258,35 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     const std::int64_t n1_dx = sign * 16 * dy20, n2_dx = -sign * 16 * dy10, n1_dy = -sign * 16 * dx20, n2_dy = sign * 16 * dx10;
     const Reciprocal inv_area(static_cast<std::uint64_t>(area));
 
-    // Depth and the stepped attributes: value at vertex 0, the differences, the change per pixel (as
-    // numerators over the area, and stepped with 14 fraction bits).
+    // Depth and the stepped attributes as planes over the screen: the value at vertex 0, the differences,
+    // and the change per pixel to the right (sx) and per row down (sy), rounded once per triangle, with 14
+    // fraction bits below the raw unit (and half a unit added: a raw unit is acc >> 14).
     constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
-    constexpr std::int64_t steep = std::int64_t{1} << 29;  // see `follow` below
-    bool steep_x[N] = {};
-    std::int32_t d1[N], d2[N];
-    std::uint32_t base[N], sx[N];
-    std::int64_t gx[N], gy[N];
+    constexpr std::int64_t steep = std::int64_t{1} << 29;  // see below
+    std::int32_t d1[N] = {}, d2[N] = {};  // (initialised: GCC cannot see that the loop below fills them)
+    std::uint32_t base[N], sx[N], sy[N];
+    // The wide walk (guard-band triangles, rare) takes the exact values at every span's start: its spans lie
+    // far from the box's corner, where the reciprocal's relative error would show.
+    bool exact_spans = !std::is_same_v<I, std::int32_t>;
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k == 0 ? v[0].z : values[k - 1][0];
         d1[k] = (k == 0 ? v[1].z : values[k - 1][1]) - a0;
         d2[k] = (k == 0 ? v[2].z : values[k - 1][2]) - a0;
         base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
-        gx[k] = d1[k] * n1_dx + d2[k] * n2_dx;
-        gy[k] = d1[k] * n1_dy + d2[k] * n2_dy;
-        const std::int64_t s = inv_area.scale(gx[k], step_bits);
-        sx[k] = static_cast<std::uint32_t>(s);  // modulo 2^32: the accumulators wrap, the values they reach do not
-        steep_x[k] = s >= steep || -s >= steep;
+        const std::int64_t gx = inv_area.scale(d1[k] * n1_dx + d2[k] * n2_dx, step_bits);
+        const std::int64_t gy = inv_area.scale(d1[k] * n1_dy + d2[k] * n2_dy, step_bits);
+        sx[k] = static_cast<std::uint32_t>(gx);  // modulo 2^32: the accumulators wrap, the values they reach do not
+        sy[k] = static_cast<std::uint32_t>(gy);
+        exact_spans = exact_spans || gx >= steep || -gx >= steep || gy >= steep || -gy >= steep;
     }
-    // The exact value at a pixel centre (relative sub-pixel coordinates), through the q2_30 weights.
+    // The exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A, one rounding.
+    // At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is harmless,
+    // since the accumulators wrap and the values reached inside the triangle are in range.
     auto exact = [&](std::uint32_t (&acc)[N], std::int64_t px, std::int64_t py) {
-        const std::int64_t l1 = inv_area.scale(n1_at(px, py), 30), l2 = inv_area.scale(n2_at(px, py), 30);
+        const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
+#pragma GCC unroll 8
         for (std::size_t k = 0; k < N; ++k)
-            acc[k] = base[k] + static_cast<std::uint32_t>(round_shift(d1[k] * l1 + d2[k] * l2, 30 - step_bits));
+            acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(d1[k] * n1 + d2[k] * n2, step_bits));
     };
 
     // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it. The
@@ -246,122 +304,83 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
         rw.start(top, bot, y);
     }
 
-    // The value at the left edge's pixel, and its change per row for a step of qs and of qs + 1 columns.
-    // Each rounded step is within 1.5 units (of 2^-14 raw) while it is below 2^29 units (the qs + 1 step
-    // within 3). The walk takes the exact values again on every row that is a multiple of anchor_rows (and
-    // at the triangle's first row, the middle vertex and the window's first row), so rows and columns drift
-    // less than anchor_rows · 3 + 4096 · 1.5 units, below half a raw unit; and since those rows do not
-    // depend on where the window starts, a frame drawn in bands of a multiple of anchor_rows equals the
-    // frame drawn whole. An attribute with steeper steps (a sliver: its whole range within a pixel or two)
-    // takes its exact value on every row, and its spans are at most three pixels long. Which attributes are
-    // steep depends on each one's own gradient only, so an attribute's values (depth above all) do not depend
-    // on which others are interpolated with it.
-    std::uint32_t left[N], inc[2][N];
-    bool steep_row[N] = {};
-    bool any_steep = false;
-    auto follow = [&](I q, I qs) {  // the left edge's column and its step (by value: the walkers stay in registers)
-        exact(left, 16 * std::int64_t{q} + 8, y);
-        any_steep = false;
-        for (std::size_t k = 0; k < N; ++k) {
-            const std::int64_t s = inv_area.scale(gy[k] + std::int64_t{qs} * gx[k], step_bits);
-            steep_row[k] = steep_x[k] || s >= steep || -s >= steep;  // the qs + 1 step differs by sx
-            any_steep = any_steep || steep_row[k];
-            inc[0][k] = static_cast<std::uint32_t>(s);
-            inc[1][k] = inc[0][k] + sx[k];
-        }
-    };
-    follow(lw.q, lw.qs);
+    // The values along a column o: the window's column 0 where the box starts left of it (clamped to the
+    // box, which keeps the narrow walk's products in 32 bits), else the box's first column. A span starts
+    // from the value at o plus (c0 - o)·sx, and the value at o steps by sy from row to row, taken exactly
+    // on the triangle's first row and on every row that is a multiple of anchor_rows. Each rounded step is
+    // within 1.5 units (of 2^-14 raw) while it is below 2^29 units; the value at o, up to 1024 pixels off
+    // the triangle, within 1 + 2^(29+10-30) units; so a value is less than 513 + anchor_rows · 1.5 +
+    // 1024 · 1.5 units from the exact one, below 0.15 raw units: rounded to its raw unit it stays within its
+    // vertices' range (no clamping per pixel). Every value is a function of the
+    // pixel and the triangle alone, not of where the walk started, so a frame drawn in bands whose first rows
+    // are multiples of anchor_rows equals the frame drawn whole. A triangle with a steeper attribute (a
+    // sliver: the whole range within a pixel or two across it) takes the exact values at every span's start,
+    // and its spans are at most three pixels long in the direction of that steepness.
+    const std::int32_t maxx = v[0].x > v[1].x ? (v[0].x > v[2].x ? v[0].x : v[2].x) : (v[1].x > v[2].x ? v[1].x : v[2].x);
+    const std::int64_t box_w = (maxx >> 4) - ox + 1;  // pixels
+    const std::int64_t o_rel = ox >= 0 ? 0 : (-ox < box_w ? -ox : box_w);
+    const std::uint32_t o_col = static_cast<std::uint32_t>(o_rel);
 
-    // A local copy of the shading functor: what it captures by value can stay in registers across the
-    // pixel stores (which, through uint8_t pointers, may alias anything reached by reference).
-    Shade pixel = shade;
-    std::uint16_t* zrow = Depth && depth != nullptr ? depth + (row - win.row_begin) * win.width : nullptr;
-    BasicFragment<Stepped> f;  // filled before each call (l1, l2 only with the weights)
+    Shade& pixel = shade;
+    const bool test_depth = Depth && depth != nullptr;
+    // The rows go in chunks that end at the next multiple of anchor_rows: first the edges are walked for
+    // the chunk's rows (their spans noted), then the spans are drawn. Each half keeps its own state in
+    // registers, which one loop doing both could not.
     for (;;) {
-        I c0 = lw.q + ox_i;  // |x| < 2^20: fits I
-        I c1 = rw.q + ox_i;
-        if (c1 > win.width) c1 = static_cast<I>(win.width);
-        if (c0 < c1 && c1 > 0) {
-            std::uint32_t acc[N];
-            if (c0 < 0) {  // clipped at the left border: the exact value at column 0
-                c0 = 0;
-                exact(acc, 16 * (0 - ox) + 8, std::int64_t{y});
-            } else {
-#pragma GCC unroll 8
-                for (std::size_t k = 0; k < N; ++k) acc[k] = left[k];
+        I spans[anchor_rows][2];
+        const int chunk_row = row;
+        const I chunk_y = y;
+        int n = 0;
+        for (;;) {
+            I c0 = lw.q + ox_i, c1 = rw.q + ox_i;  // |x| < 2^20: fits I
+            spans[n][0] = c0 < 0 ? 0 : c0;
+            spans[n][1] = c1 > win.width ? static_cast<I>(win.width) : c1;
+            ++n;
+            if (++row >= row_end) break;
+            y += 16;
+            lw.next();
+            rw.next();
+            if (upper && y >= mid.y) {
+                upper = false;
+                if (long_left) rw.start(mid, bot, y);
+                else lw.start(mid, bot, y);
             }
-            I n1 = 0, n2 = 0;
-            if constexpr (Weights) {
-                n1 = static_cast<I>(n1_at(16 * (std::int64_t{c0} - ox) + 8, y));
-                n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, y));
-            }
-            f.y = row;
-            // The span, with the depth test or without (decided once per span, not per pixel). The steps and
-            // accumulators are copied into locals whose address is never taken, so they stay in registers
-            // across the pixel stores (which, through uint8_t pointers, may alias anything addressable).
-            auto span = [&](auto with_depth) {
+            if ((row & (anchor_rows - 1)) == 0) break;  // rows >= 0: a multiple of anchor_rows (a power of two)
+        }
+        std::uint32_t at_o[N] = {};  // the values at column o on the chunk's first row
+        if (!exact_spans) exact(at_o, 16 * o_rel + 8, chunk_y);
+        for (int i = 0; i < n; ++i) {
+            const I c0 = spans[i][0], c1 = spans[i][1];
+            if (c0 >= c1) continue;
+            const I yi = static_cast<I>(chunk_y + 16 * i);
+            auto draw = [&](auto with_depth) {
                 constexpr bool test = decltype(with_depth)::value;
-                std::uint32_t a[N], s[N];
+                SpanArgs<Stepped, Weights, test, I> sa;
+                if (exact_spans) {
+                    exact(sa.start, 16 * (std::int64_t{c0} - ox) + 8, std::int64_t{yi});
+                } else {
+                    const std::uint32_t dc = static_cast<std::uint32_t>(c0 - ox_i) - o_col, dr = static_cast<std::uint32_t>(i);  // >= 0
 #pragma GCC unroll 8
-                for (std::size_t k = 0; k < N; ++k) {
-                    a[k] = acc[k];
-                    s[k] = sx[k];
+                    for (std::size_t k = 0; k < N; ++k) sa.start[k] = at_o[k] + dc * sx[k] + dr * sy[k];
                 }
-                std::uint16_t* const z = zrow;
-                for (int c = static_cast<int>(c0); c < static_cast<int>(c1); ++c) {
-                    const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
-                    if (!test || z16 < z[c]) {
-                        if (test) z[c] = z16;
-                        f.x = c;
-                        f.z = z16;
-                        if constexpr (Weights) {
-                            f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
-                            f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
-                        }
-#pragma GCC unroll 8
-                        for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = a[k];
-                        pixel(static_cast<const BasicFragment<Stepped>&>(f));
-                    }
-#pragma GCC unroll 8
-                    for (std::size_t k = 0; k < N; ++k) a[k] += s[k];
-                    if constexpr (Weights) {
-                        n1 += static_cast<I>(n1_dx);
-                        n2 += static_cast<I>(n2_dx);
-                    }
+                sa.step = sx;
+                sa.row = chunk_row + i;
+                sa.c0 = static_cast<int>(c0);
+                sa.c1 = static_cast<int>(c1);
+                sa.zrow = test ? depth + (chunk_row + i - win.row_begin) * win.width : nullptr;
+                if constexpr (Weights) {
+                    sa.n1 = static_cast<I>(n1_at(16 * (std::int64_t{c0} - ox) + 8, yi));
+                    sa.n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, yi));
+                    sa.n1_dx = static_cast<I>(n1_dx);
+                    sa.n2_dx = static_cast<I>(n2_dx);
+                    sa.inv_area = &inv_area;
                 }
+                draw_span(sa, pixel);
             };
-            if (Depth && zrow != nullptr) span(std::true_type{});
-            else span(std::false_type{});
+            if (test_depth) draw(std::true_type{});
+            else draw(std::false_type{});
         }
-        if (++row >= row_end) return;
-        y += 16;
-        if (Depth && zrow != nullptr) zrow += win.width;
-        lw.next();
-        rw.next();
-        if (upper && y >= mid.y) {
-            upper = false;
-            if (long_left) {
-                rw.start(mid, bot, y);
-            } else {
-                lw.start(mid, bot, y);
-                follow(lw.q, lw.qs);
-                continue;
-            }
-        }
-        if ((row & (anchor_rows - 1)) == 0) {  // rows >= 0: a multiple of anchor_rows (a power of two)
-            exact(left, 16 * std::int64_t{lw.q} + 8, y);
-        } else if (any_steep) {
-            std::uint32_t e[N];
-            exact(e, 16 * std::int64_t{lw.q} + 8, y);
-            const std::uint32_t(&step)[N] = inc[lw.carry ? 1 : 0];
-            for (std::size_t k = 0; k < N; ++k) left[k] = steep_row[k] ? e[k] : left[k] + step[k];
-        } else if (lw.carry) {
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < N; ++k) left[k] += inc[1][k];
-        } else {
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < N; ++k) left[k] += inc[0][k];
-        }
+        if (row >= row_end) return;
     }
 }
 
