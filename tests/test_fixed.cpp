@@ -92,3 +92,25 @@ TEST(Integer, BitLengthAndIsqrt) {
         ASSERT_TRUE(r * r <= v && (r + 1) * (r + 1) > v) << v;
     }
 }
+
+// The 16-bit-halves product (ARMv6-M's path to 64-bit products) equals the plain one: the extremes and 10^6
+// random pairs, signed and unsigned.
+TEST(Integer, ProductFromHalvesIsExact) {
+    using glint::detail::mul_wide_halves;
+    const std::int32_t edges[] = {0, 1, -1, 2, -2, 0xFFFF, -0xFFFF, 0x10000, -0x10000, 0x7FFF, -0x8000, INT32_MAX, INT32_MIN, INT32_MIN + 1};
+    for (std::int32_t a : edges)
+        for (std::int32_t b : edges) {
+            ASSERT_EQ(mul_wide_halves(a, b), std::int64_t{a} * b) << a << " * " << b;
+            const auto ua = static_cast<std::uint32_t>(a), ub = static_cast<std::uint32_t>(b);
+            ASSERT_EQ(mul_wide_halves(ua, ub), std::uint64_t{ua} * ub) << ua << " * " << ub;
+        }
+    std::mt19937 rng(11);
+    for (int i = 0; i < 1000000; ++i) {
+        const auto ua = static_cast<std::uint32_t>(rng()), ub = static_cast<std::uint32_t>(rng());
+        ASSERT_EQ(mul_wide_halves(ua, ub), std::uint64_t{ua} * ub);
+        const auto a = static_cast<std::int32_t>(ua), b = static_cast<std::int32_t>(ub);
+        ASSERT_EQ(mul_wide_halves(a, b), std::int64_t{a} * b);
+        ASSERT_EQ(mul_wide_halves(static_cast<std::int16_t>(ua), b), std::int64_t{static_cast<std::int16_t>(ua)} * b);
+    }
+    static_assert(mul_wide_halves(INT32_MIN, INT32_MIN) == std::int64_t{INT32_MIN} * INT32_MIN);
+}

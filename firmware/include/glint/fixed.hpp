@@ -128,7 +128,9 @@ constexpr Out mul(Fixed<Ra, Fa> a, Fixed<Rb, Fb> b) {
     using W = std::conditional_t<std::is_signed_v<Ra> || std::is_signed_v<Rb>,
                                  std::make_signed_t<detail::wide_t<std::make_unsigned_t<Big>>>,
                                  detail::wide_t<std::make_unsigned_t<Big>>>;
-    const W p = static_cast<W>(a.raw) * static_cast<W>(b.raw);
+    W p;
+    if constexpr (sizeof(Big) == 4) p = static_cast<W>(detail::mul_wide(a.raw, b.raw));
+    else p = static_cast<W>(a.raw) * static_cast<W>(b.raw);
     constexpr int s = Fa + Fb - Out::frac_bits;
     static_assert(s >= 0, "mul: the output format has more fraction bits than the exact product");
     if constexpr (s == 0) {

@@ -61,7 +61,7 @@ inline constexpr std::int64_t guard_band = 8;
 
 constexpr ClipPoint clip_point(const Projection& p, const Vec3<q16_16>& v) {
     const std::int64_t d = -std::int64_t{v.z.raw};
-    return {detail::round_shift(std::int64_t{p.sx.raw} * v.x.raw, 16), detail::round_shift(std::int64_t{p.sy.raw} * v.y.raw, 16),
+    return {detail::round_shift(detail::mul_wide(p.sx.raw, v.x.raw), 16), detail::round_shift(detail::mul_wide(p.sy.raw, v.y.raw), 16),
             p.perspective ? d : (std::int64_t{1} << 16), d};
 }
 

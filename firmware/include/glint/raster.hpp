@@ -101,7 +101,9 @@ struct Reciprocal {
         const std::uint64_t u = magnitude(g);
         // u·m = hi·2^32 + lo; most numerators are below 2^32, and then hi costs nothing (ARMv6-M calls a
         // library routine for each 64-bit product).
-        const std::uint64_t hi = (u >> 32) != 0 ? (u >> 32) * m : 0, lo = (u & 0xFFFFFFFFu) * m;
+        const auto m32 = static_cast<std::uint32_t>(m);
+        const std::uint64_t hi = (u >> 32) != 0 ? mul_wide(static_cast<std::uint32_t>(u >> 32), m32) : 0,
+                            lo = mul_wide(static_cast<std::uint32_t>(u), m32);
         const int s = shift - bits;
         std::uint64_t r;
         if (s >= 32) {
@@ -273,8 +275,11 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
         d1[k] = (k == 0 ? v[1].z : values[k - 1][1]) - a0;
         d2[k] = (k == 0 ? v[2].z : values[k - 1][2]) - a0;
         base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
-        const std::int64_t gx = inv_area.scale(d1[k] * n1_dx + d2[k] * n2_dx, step_bits);
-        const std::int64_t gy = inv_area.scale(d1[k] * n1_dy + d2[k] * n2_dy, step_bits);
+        // |n_dx|, |n_dy| < 2^25: 32-bit operands.
+        auto grad = [&](std::int64_t n1_d, std::int64_t n2_d) {
+            return inv_area.scale(mul_wide(d1[k], static_cast<std::int32_t>(n1_d)) + mul_wide(d2[k], static_cast<std::int32_t>(n2_d)), step_bits);
+        };
+        const std::int64_t gx = grad(n1_dx, n2_dx), gy = grad(n1_dy, n2_dy);
         sx[k] = static_cast<std::uint32_t>(gx);  // modulo 2^32: the accumulators wrap, the values they reach do not
         sy[k] = static_cast<std::uint32_t>(gy);
         exact_spans = exact_spans || gx >= steep || -gx >= steep || gy >= steep || -gy >= steep;
@@ -284,9 +289,13 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     // since the accumulators wrap and the values reached inside the triangle are in range.
     auto exact = [&](std::uint32_t (&acc)[N], std::int64_t px, std::int64_t py) {
         const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
+        auto weighted = [&](std::size_t k) -> std::int64_t {
+            if constexpr (std::is_same_v<I, std::int32_t>)  // the narrow walk: n1, n2 fit 32 bits
+                return mul_wide(d1[k], static_cast<std::int32_t>(n1)) + mul_wide(d2[k], static_cast<std::int32_t>(n2));
+            return d1[k] * n1 + d2[k] * n2;
+        };
 #pragma GCC unroll 8
-        for (std::size_t k = 0; k < N; ++k)
-            acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(d1[k] * n1 + d2[k] * n2, step_bits));
+        for (std::size_t k = 0; k < N; ++k) acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(weighted(k), step_bits));
     };
 
     // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it. The

@@ -72,8 +72,8 @@ struct VertexScratch {
 namespace detail {
 
 // Σ w_k · v_k for weights in q2_30 (they sum to 1), per component.
-constexpr std::int64_t blend(const q2_30 (&w)[3], std::int64_t v0, std::int64_t v1, std::int64_t v2) {
-    return round_shift(std::int64_t{w[0].raw} * v0 + std::int64_t{w[1].raw} * v1 + std::int64_t{w[2].raw} * v2, 30);
+constexpr std::int64_t blend(const q2_30 (&w)[3], std::int32_t v0, std::int32_t v1, std::int32_t v2) {
+    return round_shift(mul_wide(w[0].raw, v0) + mul_wide(w[1].raw, v1) + mul_wide(w[2].raw, v2), 30);
 }
 
 // What is interpolated across a triangle, per corner.

@@ -31,8 +31,7 @@ namespace detail {
 template <typename Out, typename MatT, typename InT>
 constexpr Out row_dot(const MatT (&row)[3], const Vec3<InT>& v, std::int64_t offset_raw, int shift) {
     // Each product >> 2 first, so three of them cannot overflow whatever the inputs (as in dot()).
-    const std::int64_t s = ((std::int64_t{row[0].raw} * v.x.raw) >> 2) + ((std::int64_t{row[1].raw} * v.y.raw) >> 2) +
-                           ((std::int64_t{row[2].raw} * v.z.raw) >> 2);
+    const std::int64_t s = (mul_wide(row[0].raw, v.x.raw) >> 2) + (mul_wide(row[1].raw, v.y.raw) >> 2) + (mul_wide(row[2].raw, v.z.raw) >> 2);
     return Out::from_raw(saturate<typename Out::rep>(round_shift(s, shift - 2) + offset_raw));
 }
 }  // namespace detail

@@ -42,8 +42,7 @@ constexpr bool is_zero(const Vec3<T>& v) { return v.x.raw == 0 && v.y.raw == 0 &
 template <typename T>
 constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) {
     using W = detail::wide_t<typename T::rep>;
-    const W s = ((static_cast<W>(a.x.raw) * b.x.raw) >> 2) + ((static_cast<W>(a.y.raw) * b.y.raw) >> 2) +
-                ((static_cast<W>(a.z.raw) * b.z.raw) >> 2);
+    const W s = (detail::mul_rep(a.x.raw, b.x.raw) >> 2) + (detail::mul_rep(a.y.raw, b.y.raw) >> 2) + (detail::mul_rep(a.z.raw, b.z.raw) >> 2);
     return T::from_raw(detail::saturate<typename T::rep>(detail::round_shift(s, T::frac_bits - 2)));
 }
 
@@ -88,7 +87,7 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     constexpr int steps = F > 15 ? 3 : 2;
     // Every factor fits 32 bits (y < 2^(F+1), y2 < 2^(F+1), m_raw < 2^(F+2), t < 3·2^F), so each product is a
     // 32 x 32 -> 64-bit one: a single UMULL on Cortex-M3 rather than a full 64-bit multiplication.
-    auto mul = [](W a, W b) { return static_cast<W>(static_cast<std::uint32_t>(a)) * static_cast<std::uint32_t>(b); };
+    auto mul = [](W a, W b) { return static_cast<W>(mul_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b))); };
     for (int i = 0; i < steps; ++i) {
         const W y2 = mul(y, y) >> F;
         const W my2 = mul(m_raw, y2) >> F;
@@ -113,7 +112,11 @@ constexpr DirectionAndLength<T> normalize_raw(std::int64_t x, std::int64_t y, st
         return static_cast<W>(round_shift(c, -sh));
     };
     const W cx = adjust(x), cy = adjust(y), cz = adjust(z);
-    const UW s = static_cast<UW>(cx * cx) + static_cast<UW>(cy * cy) + static_cast<UW>(cz * cz);
+    auto square = [](W c) -> UW {  // |c| <= 2^F: a 32-bit operand
+        if constexpr (sizeof(W) == 8) return static_cast<UW>(mul_wide(static_cast<std::int32_t>(c), static_cast<std::int32_t>(c)));
+        else return static_cast<UW>(c * c);
+    };
+    const UW s = square(cx) + square(cy) + square(cz);
     // s / 2^(2F) lies in [1/4, 3]; bring it into [1, 4) as Q.F.
     const bool small = s < (UW{1} << (2 * F));
     const std::uint32_t m_raw = static_cast<std::uint32_t>(small ? (s >> (F - 2)) : (s >> F));
@@ -123,7 +126,7 @@ constexpr DirectionAndLength<T> normalize_raw(std::int64_t x, std::int64_t y, st
         return T::from_raw(saturate<typename T::rep>(round_shift(static_cast<W>(c * static_cast<W>(y_eff)), F)));
     };
     // sqrt(m) = m / sqrt(m); halved again when m was scaled by 4.
-    const UW root = (static_cast<UW>(m_raw) * y_raw) >> (small ? F + 1 : F);  // sqrt(s)/2^F as Q.F
+    const UW root = static_cast<UW>(mul_wide(m_raw, y_raw)) >> (small ? F + 1 : F);  // sqrt(s)/2^F as Q.F
     Length len{};
     // |v| = root · 2^-F · 2^F · 2^-sh raw units = root · 2^(-sh - in_frac) scene units; keep 30+ bits in mant.
     UW mant = root;
@@ -164,7 +167,7 @@ constexpr Vec3<T> reflect(const Vec3<T>& n, const Vec3<T>& l) {
     using W = detail::wide_t<typename T::rep>;
     const W ndl = dot(n, l).raw;
     auto comp = [ndl](T nc, T lc) {
-        const W twice = detail::round_shift(static_cast<W>(nc.raw) * ndl, T::frac_bits - 1);
+        const W twice = detail::round_shift(detail::mul_rep(nc.raw, static_cast<typename T::rep>(ndl)), T::frac_bits - 1);  // ndl is a raw T
         return T::from_raw(detail::saturate<typename T::rep>(twice - lc.raw));
     };
     return {comp(n.x, l.x), comp(n.y, l.y), comp(n.z, l.z)};

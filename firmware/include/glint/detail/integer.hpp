@@ -21,6 +21,57 @@ template <> struct wide<std::int32_t> { using type = std::int64_t; };
 template <> struct wide<std::uint32_t> { using type = std::uint64_t; };
 template <typename T> using wide_t = typename wide<T>::type;
 
+// The exact product of two 32-bit integers, in 64 bits (signed if either is). ARMv7-M and x86 form it in one
+// instruction (SMULL, UMULL, IMUL); ARMv6-M multiplies only 32 x 32 -> 32 bits, and for a 64-bit product GCC
+// calls __aeabi_lmul, a full 64 x 64 multiplication (about 45 instructions with the call): there the product
+// is formed from 16-bit halves, four MULS and a few additions (about 20 instructions). Operands must be
+// 32-bit (or narrower) values: callers cast what they know fits.
+template <typename A, typename B>
+struct MulWide {
+    static_assert(std::is_integral_v<A> && std::is_integral_v<B> && sizeof(A) <= 4 && sizeof(B) <= 4, "mul_wide: 32-bit operands");
+    static constexpr bool is_signed = std::is_signed_v<A> || std::is_signed_v<B>;
+    static_assert(!(is_signed && ((sizeof(A) == 4 && !std::is_signed_v<A>) || (sizeof(B) == 4 && !std::is_signed_v<B>))),
+                  "mul_wide: an unsigned 32-bit operand with a signed one");
+    using W = std::conditional_t<is_signed, std::int64_t, std::uint64_t>;
+    using N = std::conditional_t<is_signed, std::int32_t, std::uint32_t>;
+};
+// The product from 16-bit halves (what ARMv6-M uses; tested on the host against the plain product): the
+// unsigned product's two words from four 16 x 16-bit products with 32-bit carries, then for signed operands
+// the two's-complement correction of the high word.
+template <typename A, typename B>
+constexpr auto mul_wide_halves(A a, B b) {
+    using W = typename MulWide<A, B>::W;
+    using N = typename MulWide<A, B>::N;
+    const auto x = static_cast<std::uint32_t>(static_cast<N>(a)), y = static_cast<std::uint32_t>(static_cast<N>(b));
+    const std::uint32_t xl = x & 0xFFFFu, xh = x >> 16, yl = y & 0xFFFFu, yh = y >> 16;
+    const std::uint32_t lo = xl * yl, m1 = xh * yl, m2 = xl * yh;
+    const std::uint32_t mid = m1 + m2, mid_carry = mid < m1 ? 0x10000u : 0u;
+    const std::uint32_t low = lo + (mid << 16);
+    std::uint32_t high = xh * yh + (mid >> 16) + mid_carry + (low < lo ? 1u : 0u);
+    if constexpr (MulWide<A, B>::is_signed) {
+        // x·y as signed = x·y as unsigned - 2^32·(y if x < 0) - 2^32·(x if y < 0), modulo 2^64.
+        if (static_cast<std::int32_t>(x) < 0) high -= y;
+        if (static_cast<std::int32_t>(y) < 0) high -= x;
+    }
+    return static_cast<W>((static_cast<std::uint64_t>(high) << 32) | low);
+}
+template <typename A, typename B>
+constexpr auto mul_wide(A a, B b) {
+    using W = typename MulWide<A, B>::W;
+    using N = typename MulWide<A, B>::N;
+#if defined(__ARM_ARCH_6M__)
+    if (!std::is_constant_evaluated()) return mul_wide_halves(a, b);
+#endif
+    return static_cast<W>(W{static_cast<N>(a)} * W{static_cast<N>(b)});
+}
+
+// The exact product of two raw values of one representation in its wide type (mul_wide for 32-bit ones).
+template <typename R>
+constexpr wide_t<R> mul_rep(R a, R b) {
+    if constexpr (sizeof(R) == 4) return mul_wide(a, b);
+    else return static_cast<wide_t<R>>(static_cast<wide_t<R>>(a) * b);
+}
+
 // Clamps a wide value into the range of T (saturation instead of wrap-around).
 template <typename T, typename W>
 constexpr T saturate(W v) {
