@@ -163,41 +163,32 @@ constexpr bool fits_narrow_walk(const ScreenVertex (&v)[3]) {
 // bits) stepping by `step` per pixel; the accumulators and steps are locals whose address is never taken,
 // so they stay in registers across the pixel stores (which, through uint8_t pointers, may alias anything
 // addressable).
-template <int Stepped, bool Weights, bool Test, typename I>
-struct SpanArgs {
-    static constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
-    std::uint32_t start[N];
-    const std::uint32_t* step;
-    int row, c0, c1;
-    std::uint16_t* zrow;        // the row's depths (with Test)
-    I n1, n2;                   // with Weights: twice the sub-triangle areas at (c0, row), and their steps
-    I n1_dx, n2_dx;
-    const Reciprocal* inv_area;
-};
+template <int Stepped>
+inline constexpr std::size_t stepped_count = static_cast<std::size_t>(Stepped) + 1;  // with depth
 template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
-[[gnu::always_inline]] constexpr void draw_span(const SpanArgs<Stepped, Weights, Test, I>& s, Shade& shade) {
+[[gnu::always_inline]] constexpr void draw_span(const std::uint32_t (&start)[stepped_count<Stepped>],
+                                                const std::uint32_t (&step)[stepped_count<Stepped>], int row, int c0,
+                                                int c1, std::uint16_t* z, I n1, I n2, I n1_dx, I n2_dx, const Reciprocal& inv_area,
+                                                Shade& shade) {
     constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
     Shade pixel = shade;  // what it captures by value stays in registers across the pixel stores
     std::uint32_t a[N], st[N];
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
-        a[k] = s.start[k];
-        st[k] = s.step[k];
+        a[k] = start[k];
+        st[k] = step[k];
     }
-    I n1 = s.n1, n2 = s.n2;
-    std::uint16_t* const z = s.zrow;
-    const int c1 = s.c1;  // a local: the pixel stores may alias s
     BasicFragment<Stepped> f;
-    f.y = s.row;
-    for (int c = s.c0; c < c1; ++c) {
+    f.y = row;
+    for (int c = c0; c < c1; ++c) {
         const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
         if (!Test || z16 < z[c]) {
             if (Test) z[c] = z16;
             f.x = c;
             f.z = z16;
             if constexpr (Weights) {
-                f.l1 = q2_30::from_raw(static_cast<std::int32_t>(s.inv_area->scale(n1, 30)));
-                f.l2 = q2_30::from_raw(static_cast<std::int32_t>(s.inv_area->scale(n2, 30)));
+                f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
+                f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
             }
 #pragma GCC unroll 8
             for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = a[k];
@@ -206,8 +197,8 @@ template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
 #pragma GCC unroll 8
         for (std::size_t k = 0; k < N; ++k) a[k] += st[k];
         if constexpr (Weights) {
-            n1 += s.n1_dx;
-            n2 += s.n2_dx;
+            n1 += n1_dx;
+            n2 += n2_dx;
         }
     }
 }
@@ -266,7 +257,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
     constexpr std::int64_t steep = std::int64_t{1} << 29;  // see below
     std::int32_t d1[N] = {}, d2[N] = {};  // (initialised: GCC cannot see that the loop below fills them)
-    std::uint32_t base[N], sx[N], sy[N];
+    std::uint32_t base[N] = {}, sx[N] = {}, sy[N] = {};
     // The wide walk (guard-band triangles, rare) takes the exact values at every span's start: its spans lie
     // far from the box's corner, where the reciprocal's relative error would show.
     bool exact_spans = !std::is_same_v<I, std::int32_t>;
@@ -356,38 +347,38 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             }
             if ((row & (anchor_rows - 1)) == 0) break;  // rows >= 0: a multiple of anchor_rows (a power of two)
         }
-        std::uint32_t at_o[N] = {};  // the values at column o on the chunk's first row
-        if (!exact_spans) exact(at_o, 16 * o_rel + 8, chunk_y);
+        // The spans' starting values, all at once: a loop with little else live.
+        std::uint32_t start[anchor_rows][N];
+        if (exact_spans) {
+            for (int i = 0; i < n; ++i)
+                if (spans[i][0] < spans[i][1]) exact(start[i], 16 * (std::int64_t{spans[i][0]} - ox) + 8, std::int64_t{chunk_y} + 16 * i);
+        } else {
+            std::uint32_t at_o[N];  // the values at column o, from the chunk's first row down
+            exact(at_o, 16 * o_rel + 8, chunk_y);
+            for (int i = 0; i < n; ++i) {
+                const std::uint32_t dc = static_cast<std::uint32_t>(spans[i][0] - ox_i) - o_col;  // >= 0 (where drawn)
+#pragma GCC unroll 8
+                for (std::size_t k = 0; k < N; ++k) {
+                    start[i][k] = at_o[k] + dc * sx[k];
+                    at_o[k] += sy[k];
+                }
+            }
+        }
         for (int i = 0; i < n; ++i) {
             const I c0 = spans[i][0], c1 = spans[i][1];
             if (c0 >= c1) continue;
-            const I yi = static_cast<I>(chunk_y + 16 * i);
-            auto draw = [&](auto with_depth) {
-                constexpr bool test = decltype(with_depth)::value;
-                SpanArgs<Stepped, Weights, test, I> sa;
-                if (exact_spans) {
-                    exact(sa.start, 16 * (std::int64_t{c0} - ox) + 8, std::int64_t{yi});
-                } else {
-                    const std::uint32_t dc = static_cast<std::uint32_t>(c0 - ox_i) - o_col, dr = static_cast<std::uint32_t>(i);  // >= 0
-#pragma GCC unroll 8
-                    for (std::size_t k = 0; k < N; ++k) sa.start[k] = at_o[k] + dc * sx[k] + dr * sy[k];
-                }
-                sa.step = sx;
-                sa.row = chunk_row + i;
-                sa.c0 = static_cast<int>(c0);
-                sa.c1 = static_cast<int>(c1);
-                sa.zrow = test ? depth + (chunk_row + i - win.row_begin) * win.width : nullptr;
-                if constexpr (Weights) {
-                    sa.n1 = static_cast<I>(n1_at(16 * (std::int64_t{c0} - ox) + 8, yi));
-                    sa.n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, yi));
-                    sa.n1_dx = static_cast<I>(n1_dx);
-                    sa.n2_dx = static_cast<I>(n2_dx);
-                    sa.inv_area = &inv_area;
-                }
-                draw_span(sa, pixel);
-            };
-            if (test_depth) draw(std::true_type{});
-            else draw(std::false_type{});
+            const int y_px = chunk_row + i;
+            I n1 = 0, n2 = 0;
+            if constexpr (Weights) {
+                n1 = static_cast<I>(n1_at(16 * (std::int64_t{c0} - ox) + 8, std::int64_t{chunk_y} + 16 * i));
+                n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, std::int64_t{chunk_y} + 16 * i));
+            }
+            if (test_depth)
+                draw_span<Stepped, Weights, true>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), depth + (y_px - win.row_begin) * win.width,
+                                                  n1, n2, static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, pixel);
+            else
+                draw_span<Stepped, Weights, false>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), nullptr, n1, n2,
+                                                   static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, pixel);
         }
         if (row >= row_end) return;
     }
