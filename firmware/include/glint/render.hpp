@@ -169,16 +169,19 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
         if (inside) {
-            if (outside_rows(v[0]->screen.y, v[1]->screen.y, v[2]->screen.y)) continue;
             // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
             // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
             // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
             const ScreenVertex &a = v[0]->screen, &b = v[1]->screen, &c = v[2]->screen;
             const std::int32_t ux = b.x - a.x, uy = b.y - a.y, wx = c.x - a.x, wy = c.y - a.y;  // |.| < 2^21
-            constexpr std::int32_t lim = 1 << 15;  // on screen: the products fit 32 bits
-            const bool small = ux > -lim && ux < lim && uy > -lim && uy < lim && wx > -lim && wx < lim && wy > -lim && wy < lim;
+            // On screen every difference is within (-2^15, 2^15), and the products fit 32 bits: tested at once,
+            // as each difference plus 2^15 below 2^16 (unsigned, so negative ones fail too).
+            constexpr std::uint32_t lim = 1u << 15;
+            auto off = [](std::int32_t d) { return static_cast<std::uint32_t>(d) + lim; };
+            const bool small = (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
             const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
+            if (outside_rows(a.y, b.y, c.y)) continue;
         }
         Vec3<q2_30> face{};
         if (!inside || need_face_normal) {
@@ -298,9 +301,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 }
             }
             // A clipped triangle's corners are blends of the source corners; an unclipped one's are the corners.
-            bool identity = true;
-            for (int k = 0; k < 3; ++k)
-                for (int j = 0; j < 3; ++j) identity = identity && clip[k]->b[j].raw == (j == k ? q2_30::one().raw : 0);
+            // Weights are convex (clipping interpolates), so a weight of exactly one is that corner.
+            const bool identity = clip[0]->b[0].raw == q2_30::one().raw && clip[1]->b[1].raw == q2_30::one().raw && clip[2]->b[2].raw == q2_30::one().raw;
             const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
             if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
                 // The lecture's Gouraud: colours stepped along the edges and the scanline, in the pixel format's
@@ -308,8 +310,10 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 using Steps = detail::Stepping<Format>;
                 constexpr int C = Steps::stepped_channels;
                 std::int32_t values[static_cast<std::size_t>(C)][3];
+#pragma GCC unroll 3
                 for (int k = 0; k < 3; ++k) {
                     const Rgb<u1_15> ck = identity ? corner[k].colour : detail::blend_colour(clip[k]->b, corner);
+#pragma GCC unroll 3
                     for (int ch = 0; ch < C; ++ch) values[static_cast<std::size_t>(ch)][k] = static_cast<std::int32_t>(Steps::stepped_value(ch, ck));
                 }
                 rasterize<C, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, [frame = target.frame, band](const BasicFragment<C>& fr) {

@@ -24,7 +24,8 @@ template <typename T> using wide_t = typename wide<T>::type;
 // The exact product of two 32-bit integers, in 64 bits (signed if either is). ARMv7-M and x86 form it in one
 // instruction (SMULL, UMULL, IMUL); ARMv6-M multiplies only 32 x 32 -> 32 bits, and for a 64-bit product GCC
 // calls __aeabi_lmul, a full 64 x 64 multiplication (about 45 instructions with the call): there the product
-// is formed from 16-bit halves, four MULS and a few additions (about 20 instructions). Operands must be
+// is formed from 16-bit halves, four MULS and a few additions (about 28 instructions; not in -Os builds,
+// where the call is smaller). Operands must be
 // 32-bit (or narrower) values: callers cast what they know fits.
 template <typename A, typename B>
 struct MulWide {
@@ -59,7 +60,7 @@ template <typename A, typename B>
 constexpr auto mul_wide(A a, B b) {
     using W = typename MulWide<A, B>::W;
     using N = typename MulWide<A, B>::N;
-#if defined(__ARM_ARCH_6M__)
+#if defined(__ARM_ARCH_6M__) && !defined(__OPTIMIZE_SIZE__)  // -Os: the library call is smaller
     if (!std::is_constant_evaluated()) return mul_wide_halves(a, b);
 #endif
     return static_cast<W>(W{static_cast<N>(a)} * W{static_cast<N>(b)});
