@@ -136,13 +136,13 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
     const Vec3<Dir> n = (n2.raw > one - tol && n2.raw < one + tol) ? s.normal : normalize(s.normal);
     if (!is_zero(n)) {
         // The eye vector only matters for the specular term.
-        DirectionAndLength<Dir> view{};
-        if constexpr (F.specular()) view = direction_between<Dir>(s.position, eye);
-        const bool has_view = !view.length.is_zero();
+        Vec3<Dir> view{};
+        if constexpr (F.specular()) view = direction_between<Dir, false>(s.position, eye).direction;
+        const bool has_view = !is_zero(view);  // zero only for the eye itself
         const int count = lights.count < MaxLights ? lights.count : MaxLights;
         for (int i = 0; i < count; ++i) {
             const Light& light = lights.light[static_cast<unsigned>(i)];
-            const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view.direction, has_view, m);
+            const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view, has_view, m);
             if (!t.lit || t.scale.raw == 0) continue;
             for (std::size_t c = 0; c < 3; ++c) {
                 // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.

@@ -62,7 +62,7 @@ constexpr TriangleCross triangle_cross(const Vec3<q16_16>& p0, const Vec3<q16_16
 // The unit normal of a triangle's plane (counter-clockwise front), zero when degenerate.
 constexpr Vec3<q2_30> face_normal(const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) {
     const TriangleCross c = triangle_cross(p0, p1, p2);
-    return normalize_raw<q2_30>(c.x, c.y, c.z, 0).direction;
+    return normalize_raw<q2_30, false>(c.x, c.y, c.z, 0).direction;
 }
 
 }  // namespace detail

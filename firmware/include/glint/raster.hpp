@@ -187,6 +187,8 @@ template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
             f.x = c;
             f.z = z16;
             if constexpr (Weights) {
+                // Exact at every pixel: where interpolated normals cancel (nearly opposite vertex normals) they
+                // cancel exactly, as stepped weights would not.
                 f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
                 f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
             }
@@ -368,7 +370,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             const I c0 = spans[i][0], c1 = spans[i][1];
             if (c0 >= c1) continue;
             const int y_px = chunk_row + i;
-            I n1 = 0, n2 = 0;
+            I n1 = 0, n2 = 0;  // twice the sub-triangle areas at the span's first pixel
             if constexpr (Weights) {
                 n1 = static_cast<I>(n1_at(16 * (std::int64_t{c0} - ox) + 8, std::int64_t{chunk_y} + 16 * i));
                 n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, std::int64_t{chunk_y} + 16 * i));

@@ -169,6 +169,8 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
         if (inside) {
+            // Outside the band first: drawn in bands, most triangles are.
+            if (outside_rows(v[0]->screen.y, v[1]->screen.y, v[2]->screen.y)) continue;
             // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
             // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
             // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
@@ -181,7 +183,6 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             const bool small = (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
             const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
-            if (outside_rows(a.y, b.y, c.y)) continue;
         }
         Vec3<q2_30> face{};
         if (!inside || need_face_normal) {
@@ -195,7 +196,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
                 const std::int64_t facing = proj.perspective ? cx * (p0.x.raw >> 2) + cy * (p0.y.raw >> 2) + cz * (p0.z.raw >> 2) : -cz;
                 if (facing >= 0) continue;
             }
-            if (need_face_normal) face = detail::normalize_raw<q2_30>(cross.x, cross.y, cross.z, 0).direction;
+            if (need_face_normal) face = detail::normalize_raw<q2_30, false>(cross.x, cross.y, cross.z, 0).direction;
         }
         if (inside) {
             const ClipVertex* clip[3] = {&unclipped[0], &unclipped[1], &unclipped[2]};

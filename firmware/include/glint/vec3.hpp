@@ -97,8 +97,9 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     return static_cast<std::uint32_t>(y);
 }
 
-// Direction of (x, y, z), whose raw integers are in units of 2^-in_frac, into format T; and its length.
-template <typename T>
+// Direction of (x, y, z), whose raw integers are in units of 2^-in_frac, into format T; and its length
+// (WithLength; otherwise the length is left zero, which saves the root and its normalisation).
+template <typename T, bool WithLength = true>
 constexpr DirectionAndLength<T> normalize_raw(std::int64_t x, std::int64_t y, std::int64_t z, int in_frac) {
     constexpr int F = T::frac_bits;
     using W = wide_t<typename T::rep>;
@@ -125,6 +126,7 @@ constexpr DirectionAndLength<T> normalize_raw(std::int64_t x, std::int64_t y, st
     auto apply = [&](W c) {
         return T::from_raw(saturate<typename T::rep>(round_shift(static_cast<W>(c * static_cast<W>(y_eff)), F)));
     };
+    if constexpr (!WithLength) return {{apply(cx), apply(cy), apply(cz)}, Length{}};
     // sqrt(m) = m / sqrt(m); halved again when m was scaled by 4.
     const UW root = static_cast<UW>(mul_wide(m_raw, y_raw)) >> (small ? F + 1 : F);  // sqrt(s)/2^F as Q.F
     Length len{};
@@ -143,12 +145,12 @@ constexpr DirectionAndLength<T> normalize_raw(std::int64_t x, std::int64_t y, st
 // Unit vector along v (zero for the zero vector).
 template <typename T>
 constexpr Vec3<T> normalize(const Vec3<T>& v) {
-    return detail::normalize_raw<T>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
+    return detail::normalize_raw<T, false>(v.x.raw, v.y.raw, v.z.raw, T::frac_bits).direction;
 }
 
-// Direction in format Dir from a to b, and the distance |b - a|; positions in signed 32-bit formats, not
-// necessarily the same (a surface point in q16_16, a light in q20_12).
-template <typename Dir, typename PA, typename PB>
+// Direction in format Dir from a to b, and the distance |b - a| (WithLength; else zero); positions in signed
+// 32-bit formats, not necessarily the same (a surface point in q16_16, a light in q20_12).
+template <typename Dir, bool WithLength = true, typename PA, typename PB>
 constexpr DirectionAndLength<Dir> direction_between(const Vec3<PA>& a, const Vec3<PB>& b) {
     static_assert(sizeof(typename PA::rep) == 4 && PA::is_signed && sizeof(typename PB::rep) == 4 && PB::is_signed,
                   "positions are signed 32-bit fixed point");
@@ -156,7 +158,7 @@ constexpr DirectionAndLength<Dir> direction_between(const Vec3<PA>& a, const Vec
     constexpr int f = PA::frac_bits > PB::frac_bits ? PA::frac_bits : PB::frac_bits;
     auto up_a = [](std::int64_t r) { return r * (std::int64_t{1} << (f - PA::frac_bits)); };
     auto up_b = [](std::int64_t r) { return r * (std::int64_t{1} << (f - PB::frac_bits)); };
-    return detail::normalize_raw<Dir>(up_b(b.x.raw) - up_a(a.x.raw), up_b(b.y.raw) - up_a(a.y.raw),
+    return detail::normalize_raw<Dir, WithLength>(up_b(b.x.raw) - up_a(a.x.raw), up_b(b.y.raw) - up_a(a.y.raw),
                                                     up_b(b.z.raw) - up_a(a.z.raw), f);
 }
 
