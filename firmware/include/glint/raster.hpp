@@ -313,9 +313,9 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     // within 1.5 units (of 2^-14 raw) while it is below 2^29 units; the value at o, up to 1024 pixels off
     // the triangle, within 1 + 2^(29+10-30) units; so a value is less than 513 + anchor_rows · 1.5 +
     // 1024 · 1.5 units from the exact one, below 0.15 raw units: rounded to its raw unit it stays within its
-    // vertices' range (no clamping per pixel). Every value is a function of the
-    // pixel and the triangle alone, not of where the walk started, so a frame drawn in bands whose first rows
-    // are multiples of anchor_rows equals the frame drawn whole. A triangle with a steeper attribute (a
+    // vertices' range (no clamping per pixel). Every value is a function of the pixel and the triangle alone,
+    // not of where the walk started, so a frame drawn in bands whose first rows are multiples of anchor_rows
+    // equals the frame drawn whole. A triangle with a steeper attribute (a
     // sliver: the whole range within a pixel or two across it) takes the exact values at every span's start,
     // and its spans are at most three pixels long in the direction of that steepness.
     const std::int32_t maxx = v[0].x > v[1].x ? (v[0].x > v[2].x ? v[0].x : v[2].x) : (v[1].x > v[2].x ? v[1].x : v[2].x);
@@ -323,7 +323,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     const std::int64_t o_rel = ox >= 0 ? 0 : (-ox < box_w ? -ox : box_w);
     const std::uint32_t o_col = static_cast<std::uint32_t>(o_rel);
 
-    Shade& pixel = shade;
     const bool test_depth = Depth && depth != nullptr;
     // The rows go in chunks that end at the next multiple of anchor_rows: first the edges are walked for
     // the chunk's rows (their spans noted), then the spans are drawn. Each half keeps its own state in
@@ -377,10 +376,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
             }
             if (test_depth)
                 draw_span<Stepped, Weights, true>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), depth + (y_px - win.row_begin) * win.width,
-                                                  n1, n2, static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, pixel);
+                                                  n1, n2, static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, shade);
             else
                 draw_span<Stepped, Weights, false>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), nullptr, n1, n2,
-                                                   static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, pixel);
+                                                   static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, shade);
         }
         if (row >= row_end) return;
     }
