@@ -5,6 +5,7 @@
 #
 #   mcu.<cpu>.<config>   one benchmark image under -icount; fails on a checksum that differs from the host's, or
 #                        on more instructions per frame than 1.05 x tests/baseline/mcu.csv's (the regression guard)
+#   mcu.profile          tests/mcu/profile.py (where an image's instructions go, per function) on one image
 find_program(GLINT_QEMU_ARM qemu-system-arm REQUIRED)
 find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -89,3 +90,9 @@ foreach(cpu cortex-m3 cortex-m0plus)
     endforeach()
   endforeach()
 endforeach()
+
+# The profiler (tests/mcu/profile.py) on one image: it runs and lists functions with their execution counts.
+add_test(NAME mcu.profile
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/profile.py ${CMAKE_CURRENT_BINARY_DIR}/cortex-m3/firmware/apps/bench_flat.elf
+                 --qemu ${GLINT_QEMU_ARM} --nm ${GLINT_ARM_NM} --top 3)
+set_tests_properties(mcu.profile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*screen_triangle.*\n +count +[0-9,]+ x")
