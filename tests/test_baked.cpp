@@ -89,25 +89,28 @@ TEST(Baked, SameSceneSameBytes) {
 
 namespace {
 
+// with_bands: the later bands skip the triangles outside them (TriangleBands).
 template <typename Baked, int Band>
-std::vector<std::uint8_t> baked_frame_in_bands(int frame) {
+std::vector<std::uint8_t> baked_frame_in_bands(int frame, bool with_bands = false) {
     constexpr std::size_t row = static_cast<std::size_t>(Baked::width * Baked::format::bytes);
     std::vector<std::uint8_t> band(row * Band), pixels;
     std::vector<std::uint16_t> depth(static_cast<std::size_t>(Baked::width * Band));
     std::vector<VertexScratch> scratch(static_cast<std::size_t>(Baked::max_vertices));
+    std::vector<TriangleBands> bands(static_cast<std::size_t>(max_triangles<Baked>()), TriangleBands{9, 3});  // stale on purpose
     int next_row = 0;
     render_baked_in_bands<Baked, Band>(frame, band.data(), depth.data(), scratch.data(), [&](int first, int rows, const std::uint8_t* p) {
         EXPECT_EQ(first, next_row);  // in order, top to bottom, each row once
         next_row = first + rows;
         pixels.insert(pixels.end(), p, p + row * static_cast<std::size_t>(rows));
-    });
+    }, with_bands ? bands.data() : static_cast<TriangleBands*>(nullptr));
     EXPECT_EQ(next_row, Baked::height);
     return pixels;
 }
 
-// The run-time renderer (every feature, a depth buffer, several objects) in bands of `band` rows.
+// The run-time renderer (every feature, a depth buffer, several objects) in bands of `band` rows; with_bands:
+// each object's vertices computed in the first band only, and its triangles' bands noted there.
 template <typename Format>
-std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int frame, int band) {
+std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int frame, int band, bool with_bands = false) {
     sim::RenderOptions opt;
     opt.frame = frame;
     const sim::detail::PreparedScene ps = sim::detail::prepare(scene, opt);
@@ -116,15 +119,20 @@ std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int fr
     std::uint8_t bg[Format::bytes];
     Format::store(bg, ps.background);
     for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = bg[i % Format::bytes];
+    std::vector<std::vector<VertexScratch>> scratch;
+    std::vector<std::vector<TriangleBands>> bands;
+    for (const auto& o : ps.objects) {
+        scratch.emplace_back(o.positions.size());
+        bands.emplace_back(o.render_object().mesh.triangle_count);
+    }
     for (int y0 = 0; y0 < ps.height; y0 += band) {
         const int rows = std::min(band, ps.height - y0);
         std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * rows), 0xFFFF);
         const RenderTarget<Format> target{{pixels.data() + row * static_cast<std::size_t>(y0), ps.width, rows, ps.width * Format::bytes},
                                           depth.data(), y0, ps.height};
-        for (const auto& o : ps.objects) {
-            std::vector<VertexScratch> scratch(o.positions.size());
-            render(o.render_object(), ps.projection, ps.lights, target, scratch.data());
-        }
+        for (std::size_t i = 0; i < ps.objects.size(); ++i)
+            render(ps.objects[i].render_object(), ps.projection, ps.lights, target, scratch[i].data(), with_bands && y0 > 0,
+                   with_bands ? bands[i].data() : static_cast<TriangleBands*>(nullptr));
     }
     return pixels;
 }
@@ -136,6 +144,8 @@ TEST(Baked, BandsEqualTheWholeFrame) {
     for (int frame = 0; frame < baked_standard::frame_count; ++frame) {
         const std::vector<std::uint8_t> whole = baked_frame<baked_standard>(frame);
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 16>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 16>(frame, true))) << "frame " << frame << ", triangle bands";
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 48>(frame, true))) << "frame " << frame << ", triangle bands";
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 32>(frame))) << "frame " << frame;
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 48>(frame))) << "frame " << frame;
     }
@@ -147,7 +157,10 @@ TEST(Baked, BandsEqualTheWholeFrameForEveryExampleScene) {
     for (const char* name : {"shading_modes", "coarse_highlight", "coloured_lights", "light_spot", "near_plane", "perspective_correct"}) {
         const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + name + ".toml");
         const std::vector<std::uint8_t> whole = runtime_frame<Rgb888>(scene, 1);
-        for (int band : {16, 32, 64}) EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
+        for (int band : {16, 32, 64}) {
+            EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
+            EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band, true)) << name << ", bands of " << band << ", triangle bands";
+        }
     }
 }
 

@@ -32,6 +32,9 @@ alignas(4) std::uint8_t frame[Scene::width * Scene::height * Format::bytes];
 std::uint16_t depth[Scene::features.depth_test ? Scene::width * Scene::height : 1];
 #endif
 glint::VertexScratch scratch[Scene::max_vertices];
+#ifdef GLINT_BENCH_BAND
+glint::TriangleBands triangle_bands[glint::max_triangles<Scene>()];  // the later bands skip what is outside them
+#endif
 
 // Instructions from ticks: 3.2 ticks per instruction at -icount shift=7 (40 ns SysTick, 128 ns per instruction).
 std::uint32_t instructions(std::uint64_t ticks) { return static_cast<std::uint32_t>((ticks * 10 + 16) / 32); }
@@ -62,7 +65,7 @@ extern "C" void glint_board_main() {
             const std::uint64_t s0 = st::ticks();
             checksum = glint::fnv1a(p, static_cast<std::uint32_t>(rows * Scene::width * Format::bytes), checksum);
             outside += st::ticks() - s0 + empty;
-        });
+        }, triangle_bands);
         const std::uint64_t t = st::ticks() - t0 - outside;
 #else
         const glint::RenderTarget<Format> target{{frame, Scene::width, Scene::height, Scene::width * Format::bytes},

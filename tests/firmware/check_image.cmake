@@ -45,8 +45,9 @@ foreach(line IN LISTS lines)
   endforeach()
   if(sym MATCHES "^__aeabi_|^__gnu_|^__(u?div|u?mod|mul|ashl|ashr|lshr|clz|ctz|cmp|ucmp)[a-z]*[0-9]")
     list(APPEND helpers "${sym}")
-  elseif(sym MATCHES "^(glint_reset|glint_vectors|glint_image_main|memcpy|memmove|memset|memcmp|\\(anonymous namespace\\)::(frame|depth|scratch))$")
-    # the image's own: startup, block routines, its buffers
+  elseif(sym MATCHES "^(glint_reset|glint_vectors|memcpy|memmove|memset|memcmp|\\(anonymous namespace\\)::(frame|depth|scratch))$")
+    # the image's own: startup, block routines, its buffers. Not glint_image_main: the compiler may inline
+    # the whole renderer into it (its own frame loop is a few bytes), so it counts as glint's code.
   elseif(sym MATCHES "_data::(positions|index|normals|normal_index)_[0-9]+$|::poses$")
     math(EXPR mesh "${mesh} + ${size}")
   elseif(type MATCHES "[tTwW]")

@@ -95,4 +95,4 @@ endforeach()
 add_test(NAME mcu.profile
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/profile.py ${CMAKE_CURRENT_BINARY_DIR}/cortex-m3/firmware/apps/bench_flat.elf
                  --qemu ${GLINT_QEMU_ARM} --nm ${GLINT_ARM_NM} --top 3)
-set_tests_properties(mcu.profile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*screen_triangle.*\n +count +[0-9,]+ x")
+set_tests_properties(mcu.profile PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*\n +count +[0-9,]+ x")

@@ -52,6 +52,14 @@ constexpr RenderObject baked_object(int i, int f) {
 }
 }  // namespace detail
 
+// The most triangles of any object (for a TriangleBands array).
+template <typename Scene>
+constexpr int max_triangles() {
+    std::uint32_t n = 0;
+    for (const BakedObject& o : Scene::objects) n = o.mesh.triangle_count > n ? o.mesh.triangle_count : n;
+    return static_cast<int>(n);
+}
+
 template <typename Scene>
 constexpr void render_baked(int frame, const RenderTarget<typename Scene::format>& target, VertexScratch* scratch) {
     const int f = frame % Scene::frame_count;
@@ -106,9 +114,11 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
 // the frame drawn whole, byte for byte (raster.hpp). The per-vertex work is done once per frame for a
 // single object; with several objects sharing one scratch it is redone per band. 240 x 240 RGB565 with a
 // z-buffer in bands of 16 rows: 15,360 bytes of colour and depth (and 7,680 more for a second colour band).
-template <typename Scene, int Band, typename Sink>
+// triangle_bands (optional, max_triangles<Scene>() entries): with a single object, the bands after the first
+// skip the triangles outside them at 2 bytes of RAM per triangle (TriangleBands, render.hpp).
+template <typename Scene, int Band, typename Sink, typename Bands = std::nullptr_t>
 constexpr void render_baked_in_bands(int frame, std::uint8_t* const (&band_pixels)[2], std::uint16_t* band_depth,
-                                     VertexScratch* scratch, Sink&& sink) {
+                                     VertexScratch* scratch, Sink&& sink, Bands triangle_bands = nullptr) {
     static_assert(Band > 0 && Band % detail::anchor_rows == 0, "render_baked_in_bands: Band must be a multiple of 16 rows");
     constexpr int bytes = Scene::format::bytes;
     const int f = frame % Scene::frame_count;
@@ -122,16 +132,16 @@ constexpr void render_baked_in_bands(int frame, std::uint8_t* const (&band_pixel
         clear_baked<Scene>(target);
         for (int i = 0; i < Scene::object_count; ++i) {
             render<Scene::features>(detail::baked_object<Scene>(i, f), Scene::projection, Scene::lights, target, scratch,
-                                    Scene::object_count == 1 && y0 > 0);
+                                    Scene::object_count == 1 && y0 > 0, Scene::object_count == 1 ? triangle_bands : Bands{});
         }
         sink(y0, rows, static_cast<const std::uint8_t*>(pixels));
     }
 }
-template <typename Scene, int Band, typename Sink>
+template <typename Scene, int Band, typename Sink, typename Bands = std::nullptr_t>
 constexpr void render_baked_in_bands(int frame, std::uint8_t* band_pixels, std::uint16_t* band_depth, VertexScratch* scratch,
-                                     Sink&& sink) {
+                                     Sink&& sink, Bands triangle_bands = nullptr) {
     std::uint8_t* const buffers[2] = {band_pixels, nullptr};
-    render_baked_in_bands<Scene, Band>(frame, buffers, band_depth, scratch, static_cast<Sink&&>(sink));
+    render_baked_in_bands<Scene, Band>(frame, buffers, band_depth, scratch, static_cast<Sink&&>(sink), triangle_bands);
 }
 
 }  // namespace glint

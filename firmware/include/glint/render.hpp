@@ -69,6 +69,14 @@ struct VertexScratch {
     bool lit = false;       // ... once `lit`
 };
 
+// Drawing in bands: for each triangle, the groups of 16 rows its pixels can reach (row / 16, at most 255),
+// noted while the first band of a frame is drawn (the call that computes the vertices) and read by the later
+// bands, which then skip the triangles outside them without touching their vertices. Optional, supplied by
+// the caller: 2 bytes per triangle. Conservative: a triangle it keeps may still draw nothing in the band.
+struct TriangleBands {
+    std::uint8_t first = 0, last = 255;
+};
+
 namespace detail {
 
 // Σ w_k · v_k for weights in q2_30 (they sum to 1), per component.
@@ -139,12 +147,16 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 // triangle's corners and its w, and face_normal is the unit normal of the triangle's plane (zero unless
 // need_face_normal). A triangle cut by clipping yields several screen triangles, one after the
 // other. Only triangles reaching rows [row_begin, row_end) are handed on (a band); vertices_ready: scratch
-// already holds this frame's vertices. The reference renderer walks the same triangles, so both cover the
-// same pixels.
-template <Features F = all_features, typename Fn>
+// already holds this frame's vertices; bands (optional, one per triangle): noted when the vertices are
+// computed, read when they are ready (see TriangleBands). The reference renderer walks the same triangles,
+// so both cover the same pixels.
+// (Bands: TriangleBands*, or std::nullptr_t when not given: then the code for them is not compiled in.)
+template <Features F = all_features, typename Fn, typename Bands = std::nullptr_t>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
                                         bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn,
-                                        bool vertices_ready = false, int row_begin = 0, int row_end = 1 << 20) {
+                                        bool vertices_ready = false, int row_begin = 0, int row_end = 1 << 20, Bands bands = nullptr) {
+    constexpr bool with_bands = std::is_same_v<Bands, TriangleBands*>;
+    static_assert(with_bands || std::is_same_v<Bands, std::nullptr_t>, "for_each_screen_triangle: bands is a TriangleBands*");
     // Per vertex: view space, and for vertices inside the view volume their screen position, once (not again
     // when the caller says scratch already holds them: the later bands of a frame).
     for (std::uint32_t i = 0; i < mesh.vertex_count && !vertices_ready; ++i) {
@@ -164,10 +176,33 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
     // An unclipped triangle's vertices are its corners: identity weights, set once (only w changes).
     ClipVertex unclipped[3];
     for (int k = 0; k < 3; ++k) unclipped[k].b[k] = q2_30::one();
+    auto group = [](int r) { return r < 0 ? 0 : (r >> 4 > 255 ? 255 : r >> 4); };
+    const int band_first = group(row_begin), band_last = group(row_end - 1);
+    bool read_bands = false, note_bands = false;
+    if constexpr (with_bands) {
+        read_bands = bands != nullptr && vertices_ready;
+        note_bands = bands != nullptr && !vertices_ready;
+    }
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
+        if constexpr (with_bands) {
+            if (read_bands && (bands[t].first > band_last || bands[t].last < band_first)) continue;
+        }
         const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
+        if constexpr (with_bands) {
+          if (note_bands) {
+            // The rows its pixel centres can reach, a row wider on each side (outside_rows keeps no more); a
+            // triangle to be clipped: every group.
+            TriangleBands b{};
+            if (inside) {
+                const std::int32_t y0 = v[0]->screen.y, y1 = v[1]->screen.y, y2 = v[2]->screen.y;
+                const std::int32_t top = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2), bottom = y0 > y1 ? (y0 > y2 ? y0 : y2) : (y1 > y2 ? y1 : y2);
+                b = {static_cast<std::uint8_t>(group((top >> 4) - 1)), static_cast<std::uint8_t>(group((bottom >> 4) + 1))};
+            }
+            bands[t] = b;
+          }
+        }
         if (inside) {
             // Outside the band first: drawn in bands, most triangles are.
             if (outside_rows(v[0]->screen.y, v[1]->screen.y, v[2]->screen.y)) continue;
@@ -231,9 +266,13 @@ constexpr void correct_perspective(q2_30 (&l)[3], const std::int64_t (&inv_w)[3]
 // Draws one object. F: the features compiled in (features.hpp); Format and MaxLights are deduced.
 //   vertices_ready: scratch already holds this object's vertices for this frame (from drawing an earlier band
 //                   of it): the per-vertex work is not done again.
-template <Features F = all_features, typename Format, int MaxLights>
+//   triangle_bands: optional, one per mesh triangle: lets the later bands of a frame skip the triangles outside
+//                   them (see TriangleBands).
+//                   (Bands: TriangleBands*, or std::nullptr_t: then none of that code is compiled in.)
+template <Features F = all_features, typename Format, int MaxLights, typename Bands = std::nullptr_t>
 constexpr void render(const RenderObject& obj, const Projection& proj, const LightSet<MaxLights>& lights,
-                      const RenderTarget<Format>& target, VertexScratch* scratch, bool vertices_ready = false) {
+                      const RenderTarget<Format>& target, VertexScratch* scratch, bool vertices_ready = false,
+                      Bands triangle_bands = nullptr) {
     static_assert(F.flat || F.gouraud || F.phong, "render: at least one shading algorithm must be compiled in");
     if ((obj.shading == Shading::flat && !F.flat) || (obj.shading == Shading::gouraud && !F.gouraud) ||
         (obj.shading == Shading::phong && !F.phong))
@@ -343,7 +382,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 Format::store(target.frame.at(fr.x, fr.y - band), colour);
             });
         }
-    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height);
+    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands);
 }
 
 }  // namespace glint
