@@ -191,17 +191,18 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
         if constexpr (with_bands) {
-          if (note_bands) {
-            // The rows its pixel centres can reach, a row wider on each side (outside_rows keeps no more); a
-            // triangle to be clipped: every group.
-            TriangleBands b{};
-            if (inside) {
-                const std::int32_t y0 = v[0]->screen.y, y1 = v[1]->screen.y, y2 = v[2]->screen.y;
-                const std::int32_t top = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2), bottom = y0 > y1 ? (y0 > y2 ? y0 : y2) : (y1 > y2 ? y1 : y2);
-                b = {static_cast<std::uint8_t>(group((top >> 4) - 1)), static_cast<std::uint8_t>(group((bottom >> 4) + 1))};
+            if (note_bands) {
+                // The rows its pixel centres can reach, a row wider on each side (outside_rows keeps no more); a
+                // triangle to be clipped: every group.
+                TriangleBands b{};
+                if (inside) {
+                    const std::int32_t y0 = v[0]->screen.y, y1 = v[1]->screen.y, y2 = v[2]->screen.y;
+                    const std::int32_t top = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2);
+                    const std::int32_t bottom = y0 > y1 ? (y0 > y2 ? y0 : y2) : (y1 > y2 ? y1 : y2);
+                    b = {static_cast<std::uint8_t>(group((top >> 4) - 1)), static_cast<std::uint8_t>(group((bottom >> 4) + 1))};
+                }
+                bands[t] = b;
             }
-            bands[t] = b;
-          }
         }
         if (inside) {
             // Outside the band first: drawn in bands, most triangles are.
