@@ -51,6 +51,11 @@ target_include_directories(test_baked PRIVATE ${baked_dir})
 target_link_libraries(test_baked PRIVATE glint_render)
 target_compile_definitions(test_baked PRIVATE GLINT_SCENES="${PROJECT_SOURCE_DIR}/sim/scenes")
 
+# Run-time checks of the renderer's preconditions (glint/validate.hpp), against the baked standard scene too.
+glint_test(test_validate)
+add_dependencies(test_validate baked_test_headers)
+target_include_directories(test_validate PRIVATE ${baked_dir})
+
 glint_test(test_normals)
 target_link_libraries(test_normals PRIVATE glint_scene)
 
