@@ -6,6 +6,7 @@
 #include <string>
 
 #include "glint/normals.hpp"
+#include "glint/validate.hpp"
 #include "glint_sim/quantize.hpp"
 
 namespace glint::sim::detail {
@@ -257,6 +258,15 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
         }
         out.objects.push_back(std::move(o));
     }
+    // What the renderer trusts (glint/validate.hpp). The loader's own checks make these hold; a failure here
+    // would be a gap in them, and is reported like any bad scene rather than drawn wrong.
+    auto require = [&](const Check& c, const std::string& what) {
+        if (!c.ok()) throw SceneError(scene.source, 0, what, describe(c.problem));
+    };
+    require(check_projection(out.projection, out.width, out.height), "camera");
+    const Check lights = check_lights(out.lights);
+    require(lights, "light[" + std::to_string(lights.where + 1) + "]");
+    for (const PreparedObject& o : out.objects) require(check_mesh(o.view()), "object '" + o.desc->name + "'");
     return out;
 }
 
