@@ -10,22 +10,6 @@
 
 namespace glint::sim {
 
-namespace detail {
-
-
-// Calls fn with the core's pixel format type of f (a value of it: the formats are empty structs).
-template <typename Fn>
-void with_format(PixelFormat f, Fn&& fn) {
-    switch (f) {
-    case PixelFormat::rgb565: fn(Rgb565{}); return;
-    case PixelFormat::grey8: fn(Grey8{}); return;
-    case PixelFormat::grey4: fn(Grey4{}); return;
-    case PixelFormat::rgb888: fn(Rgb888{}); return;
-    }
-}
-
-}  // namespace detail
-
 Image render_fixed(const Scene& scene, const RenderOptions& options) {
     const detail::PreparedScene ps = detail::prepare(scene, options);
     const int w = ps.width, h = ps.height;

@@ -75,4 +75,15 @@ struct Capture {
     }
 };
 
+// Calls fn with the core's pixel format type of f (a value of it: the formats are empty structs).
+template <typename Fn>
+void with_format(PixelFormat f, Fn&& fn) {
+    switch (f) {
+    case PixelFormat::rgb565: fn(Rgb565{}); return;
+    case PixelFormat::grey8: fn(Grey8{}); return;
+    case PixelFormat::grey4: fn(Grey4{}); return;
+    case PixelFormat::rgb888: fn(Rgb888{}); return;
+    }
+}
+
 }  // namespace glint::sim::detail

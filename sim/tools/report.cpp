@@ -236,20 +236,10 @@ void assert_same_image(const detail::PreparedScene& ps, int band_rows, bool use_
     }
 }
 
-template <typename Fn>
-void with_format(PixelFormat f, Fn&& fn) {
-    switch (f) {
-    case PixelFormat::rgb565: fn(Rgb565{}); return;
-    case PixelFormat::grey8: fn(Grey8{}); return;
-    case PixelFormat::grey4: fn(Grey4{}); return;
-    case PixelFormat::rgb888: fn(Rgb888{}); return;
-    }
-}
-
 // Host milliseconds per frame: each frame's fastest of `reps` repetitions, the median over the frames.
 double time_frames(const std::vector<detail::PreparedScene>& frames, PixelFormat format, int band_rows, bool use_depth, int reps) {
     std::vector<double> per_frame;
-    with_format(format, [&](auto fmt) {
+    detail::with_format(format, [&](auto fmt) {
         using Format = decltype(fmt);
         Buffers b = buffers_for(frames[0], band_rows, Format::bytes);
         std::uint8_t clear[Format::bytes];

@@ -37,7 +37,7 @@ add_custom_command(OUTPUT ${spidev_data}/st7789_240x240_wrong_byte.ioctl ${spide
 list(APPEND spidev_files ${spidev_data}/st7789_240x240_wrong_byte.ioctl ${spidev_data}/spidev0.0.umockdev)
 add_custom_target(spidev_test_data DEPENDS ${spidev_files})
 
-add_executable(test_spidev test_spidev.cpp)
+add_executable(test_spidev test_spidev.cpp strict_main.cpp)
 target_link_libraries(test_spidev PRIVATE glint_host_linux glint_panel GTest::gtest)  # own main()
 glint_warnings(test_spidev)
 add_dependencies(test_spidev spidev_test_data)
@@ -90,7 +90,7 @@ add_custom_command(OUTPUT ${gud_files}
                    COMMENT "GUD device files and usbmon captures")
 add_custom_target(gud_test_data DEPENDS ${gud_files})
 
-add_executable(test_gud test_gud.cpp)
+add_executable(test_gud test_gud.cpp strict_main.cpp)
 target_link_libraries(test_gud PRIVATE glint_host_usb GTest::gtest)  # own main()
 glint_warnings(test_gud)
 add_dependencies(test_gud gud_test_data)
@@ -160,7 +160,7 @@ foreach(entry IN LISTS ft232h_cases)
 endforeach()
 add_custom_target(ft232h_test_data DEPENDS ${ft232h_files})
 
-add_executable(test_ft232h test_ft232h.cpp)
+add_executable(test_ft232h test_ft232h.cpp strict_main.cpp)
 target_link_libraries(test_ft232h PRIVATE glint_host_usb glint_panel PNG::PNG GTest::gtest)  # own main()
 glint_warnings(test_ft232h)
 add_dependencies(test_ft232h ft232h_test_data)

@@ -245,26 +245,27 @@ def pack(fmt, frame, x, y, w, h):
 
 
 # ---- the cases (test_gud.cpp has one test per case, run under umockdev-run with these files)
+def full_then_damage(dev, f0, f1, dmg, want=None):
+    """Setup, frame 0 whole, then frame 1's damage rectangle: the common shape of a streaming case."""
+    host = Host(dev)
+    host.setup(want=want)
+    host.flush((0, 0, WIDTH, HEIGHT), f0)
+    host.flush(dmg, f1)
+    return host
+
+
 def case_stream(out, f0, f1, dmg):
     """Full setup, a full frame in 4 bands (32 KiB buffer), the damage rectangle in 3; RGB565 picked from
     three formats; the preferred of two modes; LZ4 offered and not used; the GUD interface second."""
     dev = Device(compression=1, max_buffer=32768, formats=(XRGB8888, RGB565, R1),
                  modes=((240, 135, False), (240, 240, True)), connector_status=0x81)
-    host = Host(dev)
-    host.setup()
-    host.flush((0, 0, WIDTH, HEIGHT), f0)
-    host.flush(dmg, f1)
-    return host
+    return full_then_damage(dev, f0, f1, dmg)
 
 
 def case_stream_sized(out, f0, f1, dmg):
     """The mode asked for (240x240) over the preferred one (240x135); synchronous flushes."""
     dev = Device(max_buffer=32768, modes=((240, 240, False), (240, 135, True)))
-    host = Host(dev)
-    host.setup(want=(240, 240))
-    host.flush((0, 0, WIDTH, HEIGHT), f0)
-    host.flush(dmg, f1)
-    return host
+    return full_then_damage(dev, f0, f1, dmg, want=(240, 240))
 
 
 def case_mono(out, f0, f1, dmg):
@@ -273,11 +274,7 @@ def case_mono(out, f0, f1, dmg):
     interface, endpoint 1, high speed."""
     dev = Device(vid=0x1D50, pid=0x614D, flags=STATUS_ON_SET, formats=(R8, R1), two_interfaces=False,
                  endpoint=0x01, speed=480)
-    host = Host(dev)
-    host.setup()
-    host.flush((0, 0, WIDTH, HEIGHT), f0)
-    host.flush(dmg, f1)
-    return host
+    return full_then_damage(dev, f0, f1, dmg)
 
 
 def case_full_update(out, f0, f1, dmg):

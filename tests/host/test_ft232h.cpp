@@ -319,13 +319,3 @@ TEST(Ft232hDecoded, CaptureShowsGlintSimGlass) {
 }
 
 }  // namespace
-
-int main(int argc, char** argv) {
-    ::testing::InitGoogleTest(&argc, argv);
-    const int status = RUN_ALL_TESTS();
-    if (::testing::UnitTest::GetInstance()->test_to_run_count() == 0) {
-        std::fprintf(stderr, "test_ft232h: the filter selected no test\n");
-        return 1;
-    }
-    return status;
-}

@@ -349,13 +349,3 @@ TEST(GudReplay, TruncatedBulk) {
 }
 
 }  // namespace
-
-int main(int argc, char** argv) {
-    ::testing::InitGoogleTest(&argc, argv);
-    const int status = RUN_ALL_TESTS();
-    if (::testing::UnitTest::GetInstance()->test_to_run_count() == 0) {
-        std::fprintf(stderr, "test_gud: the filter selected no test\n");
-        return 1;
-    }
-    return status;
-}

@@ -18,7 +18,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -592,13 +591,3 @@ TEST(GpiodLines, NotAChip) {
 }
 
 }  // namespace
-
-int main(int argc, char** argv) {
-    ::testing::InitGoogleTest(&argc, argv);
-    const int status = RUN_ALL_TESTS();
-    if (::testing::UnitTest::GetInstance()->test_to_run_count() == 0) {
-        std::fprintf(stderr, "test_spidev: the filter selected no test\n");
-        return 1;
-    }
-    return status;
-}
