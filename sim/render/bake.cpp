@@ -119,7 +119,7 @@ bool has_wide_triangles(const std::vector<detail::PreparedScene>& frames) {
             const RenderObject ro = o.render_object();
             for_each_screen_triangle(ro.mesh, ro.model_view, ps.projection, ro.cull_backfaces, false, ps.width, ps.height, scratch.data(),
                                      [&](std::uint32_t, const Vec3<q2_30>&, const ClipVertex* const (&)[3], const ScreenVertex (&sv)[3]) {
-                                         wide = wide || !glint::detail::fits_narrow_walk(sv);
+                                         wide = wide || !glint::detail::measure(sv).narrow;
                                      });
         }
     return wide;

@@ -6,10 +6,10 @@
 Runs the image once under QEMU with `-d in_asm,exec,nochain` (every translated block's instructions, every
 block executed), counts each instruction's executions and sums them per function (arm-none-eabi-nm -S).
 For each function it also lists its execution-count classes: "count 7000 x 30" means 30 instructions that
-ran 7000 times each, which tells per-pixel work from per-row, per-triangle and per-vertex work once the
-scene's counts are known (the benchmark draws GLINT_BENCH_FRAMES frames; a frame of the standard scene has
-about 32,000 pixels, 3,500 rows, 280 drawn triangles and 994 vertices). The whole run is counted, start-up
-and checksum included; the benchmark's own per-frame figures come from tests/mcu/mcu_bench.py.
+ran 7000 times each, which tells per-pixel work from per-row, per-triangle and per-vertex work (the classes
+whose counts are the frames' pixels, rows, drawn triangles or mesh vertices times GLINT_BENCH_FRAMES). The
+whole run is counted, start-up and checksum included; the benchmark's own per-frame figures come from
+tests/mcu/mcu_bench.py.
 
 The trace is written to a temporary directory and deleted (it runs to gigabytes for a Phong frame).
 """

@@ -150,13 +150,21 @@ inline constexpr int step_bits = 14;
 inline constexpr std::uint32_t step_round = 1u << (step_bits - 1);  // in every stepped value: a raw unit is acc >> step_bits
 inline constexpr int anchor_rows = 16;  // see rasterize_in: bands of a multiple of it equal the whole frame
 
-// Whether the 32-bit walk fits: coordinates relative to the bounding box below 2^14 (products below 2^29).
-constexpr bool fits_narrow_walk(const ScreenVertex (&v)[3]) {
-    auto extent = [](std::int32_t a, std::int32_t b, std::int32_t c) {
-        const std::int32_t lo = a < b ? (a < c ? a : c) : (b < c ? b : c), hi = a > b ? (a > c ? a : c) : (b > c ? b : c);
-        return std::int64_t{hi} - lo;
-    };
-    return extent(v[0].x, v[1].x, v[2].x) < (1 << 14) - 32 && extent(v[0].y, v[1].y, v[2].y) < (1 << 14) - 32;
+// What rasterize() measures of a triangle once, for rasterize_in: twice its signed area (sub-pixel units) and
+// its bounding box's columns.
+struct TriangleBox {
+    std::int64_t area_signed = 0;
+    std::int32_t minx = 0, maxx = 0;
+    bool narrow = false;  // the 32-bit walk fits: coordinates relative to the box below 2^14 (products below 2^29)
+};
+constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
+    TriangleBox b;
+    b.area_signed = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) - (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
+    b.minx = min3(v[0].x, v[1].x, v[2].x);
+    b.maxx = max3(v[0].x, v[1].x, v[2].x);
+    constexpr std::int64_t lim = (1 << 14) - 32;
+    b.narrow = std::int64_t{b.maxx} - b.minx < lim && std::int64_t{max3(v[0].y, v[1].y, v[2].y)} - min3(v[0].y, v[1].y, v[2].y) < lim;
+    return b;
 }
 
 // One span: pixels [c0, c1) of a row, from the values `start` (accumulators of raw units with 14 fraction
@@ -206,12 +214,10 @@ template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
 }
 
 template <int Stepped, bool Weights, bool Depth, typename I, typename Shade>
-constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
-                            Shade& shade) {
-    const std::int64_t area_signed = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) -
-                                     (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
-    const std::int64_t sign = area_signed > 0 ? 1 : -1;
-    const std::int64_t area = area_signed * sign;
+constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (*values)[3], const RasterWindow& win,
+                            std::uint16_t* depth, Shade& shade) {
+    const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
+    const std::int64_t area = box.area_signed * sign;
 
     // Sort by y (stable on ties, which only decides which horizontal edge is skipped).
     int i0 = 0, i1 = 1, i2 = 2;
@@ -229,8 +235,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     const int row_end = static_cast<int>(last);
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
-    const std::int32_t minx = v[0].x < v[1].x ? (v[0].x < v[2].x ? v[0].x : v[2].x) : (v[1].x < v[2].x ? v[1].x : v[2].x);
-    const std::int64_t ox = minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
+    const std::int64_t ox = box.minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
     ScreenVertex r[3];
     for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy), v[k].z};
     const ScreenVertex &top = r[i0], &mid = r[i1], &bot = r[i2];
@@ -318,8 +323,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
     // equals the frame drawn whole. A triangle with a steeper attribute (a
     // sliver: the whole range within a pixel or two across it) takes the exact values at every span's start,
     // and its spans are at most three pixels long in the direction of that steepness.
-    const std::int32_t maxx = v[0].x > v[1].x ? (v[0].x > v[2].x ? v[0].x : v[2].x) : (v[1].x > v[2].x ? v[1].x : v[2].x);
-    const std::int64_t box_w = (maxx >> 4) - ox + 1;  // pixels
+    const std::int64_t box_w = (box.maxx >> 4) - ox + 1;  // pixels
     const std::int64_t o_rel = ox >= 0 ? 0 : (-ox < box_w ? -ox : box_w);
     const std::uint32_t o_col = static_cast<std::uint32_t>(o_rel);
 
@@ -400,12 +404,12 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const std::int32_t (*val
 template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                          Shade&& shade) {
-    if ((std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) == (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y))
-        return;  // zero area
-    if (detail::fits_narrow_walk(v)) {
-        detail::rasterize_in<Stepped, Weights, Depth, std::int32_t>(v, values, win, depth, shade);
+    const detail::TriangleBox box = detail::measure(v);
+    if (box.area_signed == 0) return;  // zero area
+    if (box.narrow) {
+        detail::rasterize_in<Stepped, Weights, Depth, std::int32_t>(v, box, values, win, depth, shade);
     } else if constexpr (Wide) {
-        detail::rasterize_in<Stepped, Weights, Depth, std::int64_t>(v, values, win, depth, shade);
+        detail::rasterize_in<Stepped, Weights, Depth, std::int64_t>(v, box, values, win, depth, shade);
     }
 }
 

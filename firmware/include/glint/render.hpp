@@ -197,9 +197,8 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
                 TriangleBands b{};
                 if (inside) {
                     const std::int32_t y0 = v[0]->screen.y, y1 = v[1]->screen.y, y2 = v[2]->screen.y;
-                    const std::int32_t top = y0 < y1 ? (y0 < y2 ? y0 : y2) : (y1 < y2 ? y1 : y2);
-                    const std::int32_t bottom = y0 > y1 ? (y0 > y2 ? y0 : y2) : (y1 > y2 ? y1 : y2);
-                    b = {static_cast<std::uint8_t>(group((top >> 4) - 1)), static_cast<std::uint8_t>(group((bottom >> 4) + 1))};
+                    b = {static_cast<std::uint8_t>(group((detail::min3(y0, y1, y2) >> 4) - 1)),
+                         static_cast<std::uint8_t>(group((detail::max3(y0, y1, y2) >> 4) + 1))};
                 }
                 bands[t] = b;
             }

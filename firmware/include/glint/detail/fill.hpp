@@ -3,8 +3,8 @@
 // Conventions
 //   - fill_words(p, n, w): n words at p (word-aligned) set to w. On Cortex-M four words go out per STM
 //     instruction (both ARMv6-M and ARMv7-M have STMIA with low registers), 8 words per turn of the loop:
-//     a 240 x 240 RGB565 frame (28,800 words) costs about 14,400 instructions instead of 86,000 for a loop of
-//     single stores. Elsewhere, and in -Os builds (size first), a plain loop the compiler vectorises or keeps small.
+//     about half an instruction per word instead of two or three for a loop of single stores. Elsewhere, and
+//     in -Os builds (size first), a plain loop the compiler vectorises or keeps small.
 #pragma once
 
 #include <cstddef>

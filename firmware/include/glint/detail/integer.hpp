@@ -119,6 +119,12 @@ constexpr std::make_unsigned_t<S> magnitude(S v) {
     return v < 0 ? static_cast<U>(U{0} - static_cast<U>(v)) : static_cast<U>(v);
 }
 
+// The least and the greatest of three values.
+template <typename T>
+constexpr T min3(T a, T b, T c) { return a < b ? (a < c ? a : c) : (b < c ? b : c); }
+template <typename T>
+constexpr T max3(T a, T b, T c) { return a > b ? (a > c ? a : c) : (b > c ? b : c); }
+
 // The largest magnitude of three values.
 constexpr std::uint64_t max_magnitude(std::int64_t x, std::int64_t y, std::int64_t z) {
     std::uint64_t m = magnitude(x);
