@@ -336,6 +336,10 @@ TEST(Obj, MoreErrorsWithTheirLines) {
                      "normal index 1 is out of range: the file has 0 normals");
     expect_obj_error(write_file("e5.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"), 4, "f", "'x' is not an integer");
     expect_obj_error(write_file("e6.obj", "v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1/ 2 3\r\n"), 4, "f", "malformed");
+    // Only spaces and tabs separate (as in tinyobjloader): "vn\v0 0 1" is no normal, "v 1\f0 0" no number.
+    expect_obj_error(write_file("e7.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn\v0 0 1\nf 1//1 2//1 3//1\n"), 5, "f",
+                     "normal index 1 is out of range: the file has 0 normals");
+    expect_obj_error(write_file("e8.obj", "v 0 0 0\nv 1\f0 0\nv 0 1 0\nf 1 2 3\n"), 2, "v", "needs 3 coordinates");
 }
 
 TEST(Obj, CrLfAndCommentsAreRead) {

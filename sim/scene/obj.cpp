@@ -52,7 +52,9 @@ namespace {
     throw SceneError(path, line, field, message);
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+// Blanks as tinyobjloader's IS_SPACE knows them: a vertical tab or form feed is part of a token there, so a
+// "vn\v1 0 0" it does not read as a normal must not count as one here either.
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
 // The whitespace-separated tokens of a line, up to a `#` comment.
 std::vector<std::string_view> tokens_of(std::string_view line) {
