@@ -342,6 +342,15 @@ TEST(Obj, MoreErrorsWithTheirLines) {
     expect_obj_error(write_file("e8.obj", "v 0 0 0\nv 1\f0 0\nv 0 1 0\nf 1 2 3\n"), 2, "v", "needs 3 coordinates");
 }
 
+TEST(Obj, StatementsNotReadAreIgnoredWhateverTheyHold) {
+    // tinyobjloader would parse these (a skin weight with a joint id beyond int, a group, a material); they
+    // never reach it.
+    const MeshData m = load_obj(
+        write_file("other.obj", "v 0 0 0\nv 1 0 0\nvw 0 21474836481 0\ng a b\nusemtl x\nv 0 1 0\nl 1 2\nf 1 2 3\n"));
+    EXPECT_EQ(m.positions.size(), 3u);
+    ASSERT_EQ(m.triangles.size(), 1u);
+}
+
 TEST(Obj, CrLfAndCommentsAreRead) {
     const MeshData m =
         load_obj(write_file("crlf.obj", "# c\r\nv 0 0 0 # origin\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3 # one\r\n"));

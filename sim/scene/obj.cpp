@@ -8,7 +8,7 @@
 //     the fan (0, i, i+1), i = 1 .. n−2), and per-corner normals (`vn` via `v//n` or `v/t/n`).
 //   - Comments run from # to the end of the line.
 //   - Texture coordinates are checked but dropped; lines, points, groups, smoothing groups and materials are
-//     ignored (`mtllib` files are not read).
+//     ignored (`mtllib` files are not read; tinyobjloader never sees those lines).
 //   - Normals: they are kept only if every corner of every face names one. A position used with different
 //     normals by different corners is split into one vertex per (position, normal) pair, so that normals are
 //     per vertex; a position always used with the same normal stays one vertex. Without normals (or when any
@@ -112,9 +112,10 @@ class Checker {
 public:
     explicit Checker(std::string path) : path_(std::move(path)) {}
 
-    void line(int number, std::string_view text) {
+    // Checks one line; true if it is a statement that is kept (v, vt, vn, f).
+    bool line(int number, std::string_view text) {
         const auto t = tokens_of(text);
-        if (t.empty()) return;
+        if (t.empty()) return false;
         const std::string_view kw = t[0];
         if (kw == "v") {
             numbers(number, t, 3, 7, "v", "a vertex needs 3 coordinates x y z (optionally w, or r g b)");
@@ -127,7 +128,10 @@ public:
             ++count_[1];
         } else if (kw == "f") {
             face(number, t);
+        } else {
+            return false;
         }
+        return true;
     }
 
     // Indices that referred forward must be in range once the whole file is read.
@@ -260,14 +264,16 @@ MeshData load_obj_faces(const std::string& path, bool use_normals, int& first_fa
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) fail(path, 0, "file", "cannot read the OBJ file");
 
-    // tinyobjloader reads the same lines without their comments (it only knows whole-line comments).
+    // tinyobjloader reads only the statements kept (v, vt, vn, f), checked and without their comments (it only
+    // knows whole-line comments); every other line reaches it empty, so its other parsers (skin weights `vw`,
+    // materials, groups, lines, points) never see the file's bytes — `vw` with a huge joint id is undefined
+    // behaviour there — and line numbers stay the file's.
     Checker check(path);
-    std::string uncommented;
-    uncommented.reserve(text.size());
+    std::string kept;
+    kept.reserve(text.size());
     for_each_line(text, [&](int number, std::string_view line) {
-        check.line(number, line);
-        uncommented.append(line.substr(0, line.find('#')));
-        uncommented.push_back('\n');
+        if (check.line(number, line)) kept.append(line.substr(0, line.find('#')));
+        kept.push_back('\n');
     });
     check.finish();
     const std::vector<FaceInfo>& faces = check.faces();
@@ -281,7 +287,7 @@ MeshData load_obj_faces(const std::string& path, bool use_normals, int& first_fa
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warn, err;
-    std::istringstream stream(uncommented);
+    std::istringstream stream(kept);
     if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, nullptr, /*triangulate=*/false,
                           /*default_vcols_fallback=*/false)) {
         fail(path, line_in(err), "file", "tinyobjloader: " + trimmed(err));
