@@ -17,6 +17,19 @@ TEST(Illumination, MillionRandomCasesWithinHalfLsbBeforeRounding) {
     EXPECT_LE(s.max_lsb, 0.5);
 }
 
+// Phong shading's per-pixel model under directional lights (render.hpp): the same bound as illuminate().
+TEST(Illumination, DirectionalPhongForPhongShading) {
+    sim::ModelOptions o;
+    o.cases = 300000;
+    o.seed = 7;
+    o.directional_phong = true;
+    const sim::ErrorStats s = sim::compare_model(o);
+    test::report("illumination", "Phong shading's model under directional lights (detail::DirectionalPhong) vs the double judge, " +
+                                     std::to_string(o.cases) + " cases, 1-8 lights, n <= 1024, Ip <= 1.5:\n" + s.summary());
+    EXPECT_EQ(s.samples, 3 * o.cases);
+    EXPECT_LE(s.max_lsb, 0.5);
+}
+
 TEST(Illumination, HdrIntensitiesUpTo16) {
     sim::ModelOptions o;
     o.cases = 200000;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <type_traits>
 
 #include "glint/illumination.hpp"
 #include "glint_sim/exponents.hpp"
@@ -174,7 +175,7 @@ void run_cases(const ModelOptions& o, ErrorStats& s) {
         rm.specular = g.chance(0.9);
         m.shininess = rm.specular ? tables.table[static_cast<std::size_t>(ti)].get() : nullptr;
         rm.n = tables.n[static_cast<std::size_t>(ti)];
-        rm.blinn = g.chance(0.5);
+        rm.blinn = !o.directional_phong && g.chance(0.5);
         m.model = rm.blinn ? SpecularModel::blinn_phong : SpecularModel::phong;
 
         std::array<double, 3> ia{};
@@ -189,7 +190,7 @@ void run_cases(const ModelOptions& o, ErrorStats& s) {
         for (int i = 0; i < set.count; ++i) {
             Light& L = set.light[static_cast<unsigned>(i)];
             ref::Light r;
-            const int kind = g.below(o.spots ? 3 : 2);
+            const int kind = o.directional_phong ? 0 : g.below(o.spots ? 3 : 2);
             ref::V3 l_dir;
             const double mode = g.uniform();
             if (mode < 0.4) {
@@ -246,7 +247,19 @@ void run_cases(const ModelOptions& o, ErrorStats& s) {
             rl.push_back(r);
         }
 
-        const Rgb<u1_15> fixed = illuminate(SurfacePoint<Dir>{p, normal}, eye, m, set);
+        Rgb<u1_15> fixed;
+        if constexpr (std::is_same_v<Dir, q2_30>) {
+            if (o.directional_phong) {
+                // In view space, as the renderer calls it: the eye at the origin.
+                const std::int32_t nr[3] = {normal.x.raw, normal.y.raw, normal.z.raw};
+                const std::int32_t pr[3] = {p.x.raw - eye.x.raw, p.y.raw - eye.y.raw, p.z.raw - eye.z.raw};
+                fixed = glint::detail::DirectionalPhong<8>(m, set, true)(nr, pr);
+            } else {
+                fixed = illuminate(SurfacePoint<Dir>{p, normal}, eye, m, set);
+            }
+        } else {
+            fixed = illuminate(SurfacePoint<Dir>{p, normal}, eye, m, set);
+        }
         const auto exact = ref::illuminate(real3(p), real3(normal), real3(eye), rm, ia, rl);
         for (std::size_t c = 0; c < 3; ++c) {
             const double want = std::min(std::max(exact[c], 0.0), 1.0);

@@ -119,35 +119,25 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
     return out;
 }
 
-}  // namespace detail
-
-// Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
-// (features.hpp); Dir and MaxLights are deduced.
-template <Features F = all_features, typename Dir, int MaxLights>
-constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
-                                const LightSet<MaxLights>& lights) {
+// The model with N and V already unit vectors (or zero: no normal, only the ambient term; no eye vector,
+// no highlight); position p is only needed by positional lights.
+template <Features F, typename Dir, int MaxLights>
+constexpr Rgb<u1_15> illuminate_unit(const Vec3<q16_16>& p, const Vec3<Dir>& n, const Vec3<Dir>& view, const Material& m,
+                                     const LightSet<MaxLights>& lights) {
     Rgb<u8_24> acc{};
     for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
-
-    // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
-    // used as they are: |N|^2 within 2^-(F-4) of 1 costs one dot product instead of a normalisation.
-    const Dir n2 = dot(s.normal, s.normal);
-    constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
-    const Vec3<Dir> n = (n2.raw > one - tol && n2.raw < one + tol) ? s.normal : normalize(s.normal);
     if (!is_zero(n)) {
-        // The eye vector only matters for the specular term.
-        Vec3<Dir> view{};
-        if constexpr (F.specular()) view = direction_between<Dir, false>(s.position, eye).direction;
         const bool has_view = !is_zero(view);  // zero only for the eye itself
         const int count = lights.count < MaxLights ? lights.count : MaxLights;
         for (int i = 0; i < count; ++i) {
             const Light& light = lights.light[static_cast<unsigned>(i)];
-            const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view, has_view, m);
+            const LightTerms t = light_terms<F>(light, p, n, view, has_view, m);
             if (!t.lit || t.scale.raw == 0) continue;
             for (std::size_t c = 0; c < 3; ++c) {
                 // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.
                 const u1_15 surface = mul<u1_15>(m.kd[c], t.ndl) + mul<u1_15>(m.ks[c], t.power);
-                const u1_15 scaled = mul<u1_15>(surface, t.scale);
+                // Directional lights have scale 1, by which mul() is the identity.
+                const u1_15 scaled = F.point_lights || F.spot_lights ? mul<u1_15>(surface, t.scale) : surface;
                 acc[c] = acc[c] + mul<u8_24>(scaled, light.intensity[c]);
             }
         }
@@ -157,6 +147,106 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
         out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
     }
     return out;
+}
+
+// The model under directional lights and Phong's specular term, for Phong shading: per pixel, from the
+// interpolated normal n (q2_30 raw, any length) and view-space position p (q16_16 raw). Each vector is scaled
+// by a power of two into [1, 2) · 2^30 in length (exact shifts), so one inverse root (two Newton steps,
+// 2^-25) and three products make it a unit vector; then N·L, and R·V = 2(N·L)(N·V) - L·V, which is
+// dot(reflect(N, L), V) without forming R. Colours as in illuminate_unit(), with the same operations.
+// A normal shorter than 2^-16 has no direction (the rounding residue of normals that cancel): the ambient
+// term alone, as for the zero normal.
+template <int MaxLights>
+struct DirectionalPhong {
+    const Material* m = nullptr;
+    const LightSet<MaxLights>* lights = nullptr;
+    int count = 0;
+    bool specular = false;
+    Rgb<u8_24> ambient{};
+
+    constexpr DirectionalPhong(const Material& mat, const LightSet<MaxLights>& ls, bool with_specular)
+        : m(&mat), lights(&ls), count(ls.count < MaxLights ? ls.count : MaxLights), specular(with_specular && mat.has_specular()) {
+        for (std::size_t c = 0; c < 3; ++c) ambient[c] = mul<u8_24>(ls.ambient[c], mat.ka[c]);
+    }
+
+    // Unit vector of (x, y, z), |.| < 2^31 each (I: int32, or int64 for negated int32) and s = x² + y² + z² > 0,
+    // as q2_30 raw.
+    template <typename I>
+    static constexpr void unit(const I (&v)[3], std::uint64_t s, std::int32_t (&out)[3]) {
+        // s · 4^e in [2^60, 2^62): the components times 2^e then fit 32 bits.
+        const int e = (62 - bit_length(s)) >> 1;  // arithmetic: -1 when s >= 2^62
+        const std::uint64_t sn = e >= 0 ? s << (2 * e) : s >> 2;
+        const auto y = static_cast<std::int32_t>(rsqrt_1_4<30, 2>(static_cast<std::uint32_t>(sn >> 30)));  // 2^60 / |v · 2^e|
+#pragma GCC unroll 3
+        for (int k = 0; k < 3; ++k) {
+            // (a 32-bit shift for 32-bit inputs: the product of the shift fits, see above)
+            const auto c = static_cast<std::int32_t>(e < 0 ? v[k] >> 1 : static_cast<I>(static_cast<std::make_unsigned_t<I>>(v[k]) << e));
+            out[k] = static_cast<std::int32_t>((mul_wide(c, y) + (std::int64_t{1} << 29)) >> 30);
+        }
+    }
+    static constexpr std::int32_t dot30(const std::int32_t (&a)[3], const std::int32_t (&b)[3]) {
+        return static_cast<std::int32_t>((mul_wide(a[0], b[0]) + mul_wide(a[1], b[1]) + mul_wide(a[2], b[2]) + (std::int64_t{1} << 29)) >> 30);
+    }
+
+    constexpr Rgb<u1_15> operator()(const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
+        Rgb<u8_24> acc = ambient;
+        auto square = [](std::int64_t c) { return static_cast<std::uint64_t>(c * c); };
+        const std::uint64_t nn = square(n[0]) + square(n[1]) + square(n[2]);
+        if (nn >= (std::uint64_t{1} << 28)) {
+            std::int32_t nu[3], vu[3] = {0, 0, 0};
+            unit(n, nn, nu);
+            bool has_view = false;
+            std::int32_t nv = 0;
+            if (specular) {
+                const std::int64_t v[3] = {-std::int64_t{p[0]}, -std::int64_t{p[1]}, -std::int64_t{p[2]}};
+                const std::uint64_t vv = square(v[0]) + square(v[1]) + square(v[2]);
+                has_view = vv != 0;  // zero only at the eye
+                if (has_view) {
+                    unit(v, vv, vu);
+                    nv = dot30(nu, vu);
+                }
+            }
+            for (int i = 0; i < count; ++i) {
+                const Light& light = lights->light[static_cast<unsigned>(i)];
+                const std::int32_t l[3] = {light.direction.x.raw, light.direction.y.raw, light.direction.z.raw};
+                const std::int32_t ndl = dot30(nu, l);
+                if (ndl <= 0) continue;
+                const u1_15 ndl_u = convert<u1_15>(q2_30::from_raw(ndl));
+                u1_15 power = u1_15::zero();
+                if (has_view) {
+                    const std::int64_t rv = ((mul_wide(ndl, nv) + (std::int64_t{1} << 28)) >> 29) - dot30(l, vu);
+                    power = (*m->shininess)(q2_30::from_raw(saturate<std::int32_t>(rv)));
+                }
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const u1_15 surface = mul<u1_15>(m->kd[c], ndl_u) + mul<u1_15>(m->ks[c], power);
+                    acc[c] = acc[c] + mul<u8_24>(surface, light.intensity[c]);
+                }
+            }
+        }
+        Rgb<u1_15> out{};
+        for (std::size_t c = 0; c < 3; ++c) out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
+        return out;
+    }
+};
+
+}  // namespace detail
+
+// Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
+// (features.hpp); Dir and MaxLights are deduced.
+template <Features F = all_features, typename Dir, int MaxLights>
+constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
+                                const LightSet<MaxLights>& lights) {
+    // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
+    // used as they are: |N|^2 within 2^-(F-4) of 1 costs one dot product instead of a normalisation.
+    const Dir n2 = dot(s.normal, s.normal);
+    constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
+    const Vec3<Dir> n = (n2.raw > one - tol && n2.raw < one + tol) ? s.normal : normalize(s.normal);
+    // The eye vector only matters for the specular term.
+    Vec3<Dir> view{};
+    if constexpr (F.specular()) {
+        if (!is_zero(n)) view = direction_between<Dir, false>(s.position, eye).direction;
+    }
+    return detail::illuminate_unit<F>(s.position, n, view, m, lights);
 }
 
 }  // namespace glint

@@ -19,6 +19,7 @@
 //   - Gouraud and Phong need normals in the mesh (normals.hpp estimates them); flat needs none.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <type_traits>
 
@@ -287,6 +288,13 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     // With one normal per vertex, Gouraud evaluates the model once per vertex (not per corner).
     const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
     const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
+    // Whether every light is directional (always, when no positional light is compiled in): Phong shading
+    // then evaluates the model by detail::DirectionalPhong.
+    bool directional = true;
+    if constexpr (F.point_lights || F.spot_lights) {
+        for (int i = 0; i < lights.count && i < MaxLights; ++i) directional = directional && lights.light[static_cast<unsigned>(i)].type == LightType::directional;
+    }
+    const detail::DirectionalPhong<MaxLights> model(mat, lights, F.phong_specular);
     for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.full_height(), scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
         const RasterWindow window{target.frame.width, target.row_begin, target.row_begin + target.frame.height};
@@ -360,6 +368,43 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     Steps::store_stepped(frame.at(fr.x, fr.y - band), fr.value);
                 });
                 return;
+            }
+            if constexpr (F.phong) {
+                // Directional lights only (the common case, and every baked scene without positional lights):
+                // normal and position as exact planes, evaluated per pixel, then one inverse root each.
+                if (obj.shading == Shading::phong && directional && !correct && (!mat.has_specular() || mat.model == SpecularModel::phong)) {
+                    const detail::TriangleBox box = detail::measure(sv);
+                    if (box.area_signed == 0) return;  // draws nothing
+                    if (box.narrow) {
+                        std::int32_t values[6][3];
+                        for (int k = 0; k < 3; ++k) {
+                            const detail::Corner ck = identity ? corner[k] : detail::blend_geometry(clip[k]->b, corner);
+                            const std::int32_t v[6] = {ck.normal.x.raw, ck.normal.y.raw, ck.normal.z.raw,
+                                                       ck.position.x.raw, ck.position.y.raw, ck.position.z.raw};
+                            for (int a = 0; a < 6; ++a) values[a][k] = v[a];
+                        }
+                        const detail::AttributePlanes<6> planes(sv, box, values);
+                        // The rows' parts of the planes, once per span (each span draws with its own copy of
+                        // this function: row_y starts at -1 in every copy).
+                        rasterize<0, false, false, F.depth_test>(sv, nullptr, window, depth,
+                                                                 [&planes, &model, frame = target.frame, band, row_y = -1,
+                                                                  rows = std::array<std::uint64_t, 6>{}](const Fragment& fr) mutable {
+                            if (fr.y != row_y) {
+                                row_y = fr.y;
+#pragma GCC unroll 6
+                                for (std::size_t a = 0; a < 6; ++a) rows[a] = planes.row(a, fr.y);
+                            }
+                            std::int32_t n[3], p[3];
+#pragma GCC unroll 3
+                            for (std::size_t a = 0; a < 3; ++a) {
+                                n[a] = planes.at(rows[a], a, fr.x);
+                                p[a] = planes.at(rows[a + 3], a + 3, fr.x);
+                            }
+                            Format::store(frame.at(fr.x, fr.y - band), model(n, p));
+                        });
+                        return;
+                    }
+                }
             }
             detail::Corner c[3];
             for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);

@@ -78,13 +78,14 @@ consteval RsqrtSeed make_rsqrt_seed() {
 inline constexpr RsqrtSeed rsqrt_seed = make_rsqrt_seed();
 
 // 1/sqrt(m) for m in [1, 4) given as unsigned Q.F (m_raw in [2^F, 2^(F+2))); result Q.F in (0.5, 1].
-template <int F>
+// Each Newton step squares the relative error (times 1.5): 2^-7 from the seed, 2^-13, 2^-26, then F's rounding.
+template <int F, int Steps = (F > 15 ? 3 : 2)>
 constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     using W = std::conditional_t<(F > 15), std::uint64_t, std::uint32_t>;
     const std::uint32_t idx = (m_raw >> (F - 4)) - 16;
     W y = rsqrt_seed.v[idx];
     if constexpr (F >= 16) y <<= (F - 16); else y >>= (16 - F);
-    constexpr int steps = F > 15 ? 3 : 2;
+    constexpr int steps = Steps;
     // Every factor fits 32 bits (y < 2^(F+1), y2 < 2^(F+1), m_raw < 2^(F+2), t < 3·2^F), so each product is a
     // 32 x 32 -> 64-bit one: a single UMULL on Cortex-M3 rather than a full 64-bit multiplication.
     auto mul = [](W a, W b) { return static_cast<W>(mul_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b))); };
@@ -95,6 +96,23 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
         y = (mul(y, t) + (W{1} << F)) >> (F + 1);
     }
     return static_cast<std::uint32_t>(y);
+}
+
+// 1/sqrt(s) for s > 0 as y · 2^-(30 + h), y in Q30 within 2^-25 relative (two Newton steps: what a unit
+// vector for shading needs, see unit_component); for s >= 4, h >= 0. About 30 instructions on Cortex-M3.
+struct InverseRoot {
+    std::uint32_t y = 0;
+    int h = 0;
+};
+constexpr InverseRoot inverse_root(std::uint64_t s) {
+    const int b = bit_length(s);  // s in [2^(b-1), 2^b)
+    const int k = (b - 31) & ~1;  // even, and s / 2^k in [2^30, 2^32): Q30 in [1, 4)
+    const auto m = static_cast<std::uint32_t>(k >= 0 ? s >> k : s << -k);
+    return {rsqrt_1_4<30, 2>(m), (30 + k) / 2};
+}
+// Component c of a vector whose squared length (in c's units squared) had inverse root r, as q2_30.
+constexpr q2_30 unit_component(std::int64_t c, const InverseRoot& r) {  // |c| < 2^32
+    return q2_30::from_raw(saturate<std::int32_t>(round_shift(c * std::int64_t{r.y}, r.h)));
 }
 
 // Direction of (x, y, z), whose raw integers are in units of 2^-in_frac, into format T; and its length

@@ -36,6 +36,8 @@ struct ModelOptions {
     double max_intensity = 1.5;  // Ip per channel drawn in [0, max_intensity]
     bool fast_directions = false;  // q2_14 directions (32-bit products only) instead of q2_30
     bool spots = true;             // include spotlights (a cone's hard edge flips with direction error)
+    bool directional_phong = false;  // directional lights and Phong's R·V only, by detail::DirectionalPhong (the
+                                     // Phong-shading path of render.hpp) instead of illuminate(); q2_30 only
 };
 
 struct ErrorStats {
