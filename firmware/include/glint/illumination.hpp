@@ -150,37 +150,52 @@ constexpr Rgb<u1_15> illuminate_unit(const Vec3<q16_16>& p, const Vec3<Dir>& n, 
 }
 
 // The model under directional lights and Phong's specular term, for Phong shading: per pixel, from the
-// interpolated normal n (q2_30 raw, any length) and view-space position p (q16_16 raw). Each vector is scaled
-// by a power of two into [1, 2) · 2^30 in length (exact shifts), so one inverse root (two Newton steps,
-// 2^-25) and three products make it a unit vector; then N·L, and R·V = 2(N·L)(N·V) - L·V, which is
-// dot(reflect(N, L), V) without forming R. Colours as in illuminate_unit(), with the same operations.
-// A normal shorter than 2^-16 has no direction (the rounding residue of normals that cancel): the ambient
-// term alone, as for the zero normal.
+// interpolated normal n (q2_30 raw, any length) and the view-space position p (raw, any fixed scale with
+// |p| < 2^31 per component: only the direction to the eye is used). Each vector is scaled by a power of two into [1, 2) · 2^30 in length (exact
+// shifts), so one inverse root (two Newton steps, 2^-25) and three products make it a unit vector; then
+// N·L, and R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V) without forming R. Colours: Ip·kd and
+// Ip·ks are formed once per object (exact, 26 fraction bits), and each channel is ambient + Σ Ip·kd·(N·L) +
+// Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at 1 (illuminate() rounds each
+// product; the results differ by rounding only, and this is the closer one). A normal shorter than 2^-16
+// has no direction (the rounding residue of normals that cancel): the ambient term alone, as for the zero
+// normal.
 template <int MaxLights>
 struct DirectionalPhong {
-    const Material* m = nullptr;
-    const LightSet<MaxLights>* lights = nullptr;
+    static constexpr int colour_frac = 41;
+    struct Term {
+        std::int32_t l[3];       // toward the light, q2_30 raw
+        std::uint32_t kd[3], ks[3];  // Ip·kd, Ip·ks: 26 fraction bits
+    };
+    Term term[static_cast<unsigned>(MaxLights)] = {};
     int count = 0;
-    bool specular = false;
-    Rgb<u8_24> ambient{};
+    const PowerTable<>* shininess = nullptr;  // null: no specular term
+    std::uint64_t ambient[3] = {};            // Ia·ka, colour_frac fraction bits
 
-    constexpr DirectionalPhong(const Material& mat, const LightSet<MaxLights>& ls, bool with_specular)
-        : m(&mat), lights(&ls), count(ls.count < MaxLights ? ls.count : MaxLights), specular(with_specular && mat.has_specular()) {
-        for (std::size_t c = 0; c < 3; ++c) ambient[c] = mul<u8_24>(ls.ambient[c], mat.ka[c]);
+    constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool with_specular)
+        : count(ls.count < MaxLights ? ls.count : MaxLights), shininess(with_specular && m.has_specular() ? m.shininess : nullptr) {
+        for (std::size_t c = 0; c < 3; ++c) ambient[c] = std::uint64_t{ls.ambient[c].raw} * m.ka[c].raw << (colour_frac - 26);
+        for (int i = 0; i < count; ++i) {
+            const Light& light = ls.light[static_cast<unsigned>(i)];
+            Term& t = term[static_cast<unsigned>(i)];
+            t.l[0] = light.direction.x.raw;
+            t.l[1] = light.direction.y.raw;
+            t.l[2] = light.direction.z.raw;
+            for (std::size_t c = 0; c < 3; ++c) {
+                t.kd[c] = std::uint32_t{light.intensity[c].raw} * m.kd[c].raw;
+                t.ks[c] = std::uint32_t{light.intensity[c].raw} * m.ks[c].raw;
+            }
+        }
     }
 
-    // Unit vector of (x, y, z), |.| < 2^31 each (I: int32, or int64 for negated int32) and s = x² + y² + z² > 0,
-    // as q2_30 raw.
-    template <typename I>
-    static constexpr void unit(const I (&v)[3], std::uint64_t s, std::int32_t (&out)[3]) {
+    // Unit vector of (x, y, z), |.| < 2^31 each and s = x² + y² + z² > 0, as q2_30 raw.
+    static constexpr void unit(const std::int32_t (&v)[3], std::uint64_t s, std::int32_t (&out)[3]) {
         // s · 4^e in [2^60, 2^62): the components times 2^e then fit 32 bits.
         const int e = (62 - bit_length(s)) >> 1;  // arithmetic: -1 when s >= 2^62
         const std::uint64_t sn = e >= 0 ? s << (2 * e) : s >> 2;
         const auto y = static_cast<std::int32_t>(rsqrt_1_4<30, 2>(static_cast<std::uint32_t>(sn >> 30)));  // 2^60 / |v · 2^e|
 #pragma GCC unroll 3
         for (int k = 0; k < 3; ++k) {
-            // (a 32-bit shift for 32-bit inputs: the product of the shift fits, see above)
-            const auto c = static_cast<std::int32_t>(e < 0 ? v[k] >> 1 : static_cast<I>(static_cast<std::make_unsigned_t<I>>(v[k]) << e));
+            const std::int32_t c = e < 0 ? v[k] >> 1 : static_cast<std::int32_t>(static_cast<std::uint32_t>(v[k]) << e);
             out[k] = static_cast<std::int32_t>((mul_wide(c, y) + (std::int64_t{1} << 29)) >> 30);
         }
     }
@@ -189,16 +204,16 @@ struct DirectionalPhong {
     }
 
     constexpr Rgb<u1_15> operator()(const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
-        Rgb<u8_24> acc = ambient;
-        auto square = [](std::int64_t c) { return static_cast<std::uint64_t>(c * c); };
+        std::uint64_t acc[3] = {ambient[0], ambient[1], ambient[2]};
+        auto square = [](std::int32_t c) { return static_cast<std::uint64_t>(mul_wide(c, c)); };
         const std::uint64_t nn = square(n[0]) + square(n[1]) + square(n[2]);
         if (nn >= (std::uint64_t{1} << 28)) {
             std::int32_t nu[3], vu[3] = {0, 0, 0};
             unit(n, nn, nu);
             bool has_view = false;
             std::int32_t nv = 0;
-            if (specular) {
-                const std::int64_t v[3] = {-std::int64_t{p[0]}, -std::int64_t{p[1]}, -std::int64_t{p[2]}};
+            if (shininess != nullptr) {
+                const std::int32_t v[3] = {-p[0], -p[1], -p[2]};
                 const std::uint64_t vv = square(v[0]) + square(v[1]) + square(v[2]);
                 has_view = vv != 0;  // zero only at the eye
                 if (has_view) {
@@ -207,24 +222,23 @@ struct DirectionalPhong {
                 }
             }
             for (int i = 0; i < count; ++i) {
-                const Light& light = lights->light[static_cast<unsigned>(i)];
-                const std::int32_t l[3] = {light.direction.x.raw, light.direction.y.raw, light.direction.z.raw};
-                const std::int32_t ndl = dot30(nu, l);
+                const Term& t = term[static_cast<unsigned>(i)];
+                const std::int32_t ndl = dot30(nu, t.l);
                 if (ndl <= 0) continue;
-                const u1_15 ndl_u = convert<u1_15>(q2_30::from_raw(ndl));
-                u1_15 power = u1_15::zero();
+                const std::uint32_t ndl_u = convert<u1_15>(q2_30::from_raw(ndl)).raw;
+                std::uint32_t power = 0;
                 if (has_view) {
-                    const std::int64_t rv = ((mul_wide(ndl, nv) + (std::int64_t{1} << 28)) >> 29) - dot30(l, vu);
-                    power = (*m->shininess)(q2_30::from_raw(saturate<std::int32_t>(rv)));
+                    const std::int64_t rv = ((mul_wide(ndl, nv) + (std::int64_t{1} << 28)) >> 29) - dot30(t.l, vu);
+                    power = (*shininess)(q2_30::from_raw(saturate<std::int32_t>(rv))).raw;
                 }
-                for (std::size_t c = 0; c < 3; ++c) {
-                    const u1_15 surface = mul<u1_15>(m->kd[c], ndl_u) + mul<u1_15>(m->ks[c], power);
-                    acc[c] = acc[c] + mul<u8_24>(surface, light.intensity[c]);
-                }
+#pragma GCC unroll 3
+                for (std::size_t c = 0; c < 3; ++c) acc[c] += mul_wide(t.kd[c], ndl_u) + mul_wide(t.ks[c], power);
             }
         }
         Rgb<u1_15> out{};
-        for (std::size_t c = 0; c < 3; ++c) out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
+        constexpr std::uint64_t one = std::uint64_t{1} << colour_frac;
+        for (std::size_t c = 0; c < 3; ++c)
+            out[c] = u1_15::from_raw(static_cast<std::uint16_t>(acc[c] >= one ? 32768u : (acc[c] + (one >> 16)) >> (colour_frac - 15)));
         return out;
     }
 };

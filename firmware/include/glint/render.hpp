@@ -377,29 +377,25 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     if (box.area_signed == 0) return;  // draws nothing
                     if (box.narrow) {
                         std::int32_t values[6][3];
+                        std::int32_t p_max = 1;
                         for (int k = 0; k < 3; ++k) {
                             const detail::Corner ck = identity ? corner[k] : detail::blend_geometry(clip[k]->b, corner);
                             const std::int32_t v[6] = {ck.normal.x.raw, ck.normal.y.raw, ck.normal.z.raw,
                                                        ck.position.x.raw, ck.position.y.raw, ck.position.z.raw};
                             for (int a = 0; a < 6; ++a) values[a][k] = v[a];
+                            for (int a = 3; a < 6; ++a) p_max = detail::max3(p_max, v[a], -(v[a] + 1));  // |v| - 1 for negative v
                         }
-                        const detail::AttributePlanes<6> planes(sv, box, values);
-                        // The rows' parts of the planes, once per span (each span draws with its own copy of
-                        // this function: row_y starts at -1 in every copy).
+                        // Only the eye vector's direction matters: the position is read scaled by a power of
+                        // two, up to 2^15 (more fraction bits), as far as keeps the corners below 2^30, and
+                        // so the pixels' (between them) below 2^31, negated too.
+                        using Planes = detail::AttributePlanes<6>;
+                        const int sp_bits = 30 - detail::bit_length(static_cast<std::uint32_t>(p_max));  // >= -1
+                        const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
+                        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift});
                         rasterize<0, false, false, F.depth_test>(sv, nullptr, window, depth,
-                                                                 [&planes, &model, frame = target.frame, band, row_y = -1,
-                                                                  rows = std::array<std::uint64_t, 6>{}](const Fragment& fr) mutable {
-                            if (fr.y != row_y) {
-                                row_y = fr.y;
-#pragma GCC unroll 6
-                                for (std::size_t a = 0; a < 6; ++a) rows[a] = planes.row(a, fr.y);
-                            }
-                            std::int32_t n[3], p[3];
-#pragma GCC unroll 3
-                            for (std::size_t a = 0; a < 3; ++a) {
-                                n[a] = planes.at(rows[a], a, fr.x);
-                                p[a] = planes.at(rows[a + 3], a + 3, fr.x);
-                            }
+                                                                 [&planes, &model, frame = target.frame, band, at = Planes::Cursor{}](const Fragment& fr) mutable {
+                            planes.seek(at, fr.x, fr.y);
+                            const std::int32_t n[3] = {at.value[0], at.value[1], at.value[2]}, p[3] = {at.value[3], at.value[4], at.value[5]};
                             Format::store(frame.at(fr.x, fr.y - band), model(n, p));
                         });
                         return;
