@@ -141,6 +141,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
     Features feat = scene_features(scene);
     feat.clipping = !never_clips(frames);
     feat.wide_triangles = has_wide_triangles(frames);
+    feat.phong_directional = feat.phong && !feat.point_lights && !feat.spot_lights;
     if (opt.depth_buffer) feat.depth_test = true;
     const std::string& n = opt.name;
     std::ostringstream h;
@@ -207,7 +208,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
       << ", .blinn_specular = " << feat.blinn_specular << ", .flat = " << feat.flat << ", .gouraud = " << feat.gouraud
       << ", .phong = " << feat.phong << ",\n                                             .depth_test = " << feat.depth_test
       << ", .perspective_correct = " << feat.perspective_correct << ", .clipping = " << feat.clipping
-      << ", .wide_triangles = " << feat.wide_triangles << "};\n";
+      << ", .wide_triangles = " << feat.wide_triangles << ",\n                                             .phong_directional = " << feat.phong_directional << "};\n";
     const Projection& p = ps.projection;
     h << "    static constexpr glint::Projection projection{" << p.perspective << ", " << lit(p.sx) << ", " << lit(p.sy)
       << ",\n                                                " << lit(p.near) << ", " << lit(p.far) << "};\n";

@@ -27,6 +27,9 @@ struct Features {
                                       // (the baker checks every pose), and a triangle that would is dropped
     bool wide_triangles = true;       // triangles 1024 pixels or more across (64-bit rasterizer walk); off:
                                       // the baker found none in any pose, and one that would be is not drawn
+    bool phong_directional = true;    // Phong shading's own path when every light is directional (render.hpp);
+                                      // off: every Phong pixel goes through illuminate() with exact weights.
+                                      // The baker turns it off for scenes with positional lights (never taken)
 
     constexpr bool specular() const { return phong_specular || blinn_specular; }
     friend constexpr bool operator==(const Features&, const Features&) = default;

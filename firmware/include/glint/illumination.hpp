@@ -119,40 +119,11 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
     return out;
 }
 
-// The model with N and V already unit vectors (or zero: no normal, only the ambient term; no eye vector,
-// no highlight); position p is only needed by positional lights.
-template <Features F, typename Dir, int MaxLights>
-constexpr Rgb<u1_15> illuminate_unit(const Vec3<q16_16>& p, const Vec3<Dir>& n, const Vec3<Dir>& view, const Material& m,
-                                     const LightSet<MaxLights>& lights) {
-    Rgb<u8_24> acc{};
-    for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
-    if (!is_zero(n)) {
-        const bool has_view = !is_zero(view);  // zero only for the eye itself
-        const int count = lights.count < MaxLights ? lights.count : MaxLights;
-        for (int i = 0; i < count; ++i) {
-            const Light& light = lights.light[static_cast<unsigned>(i)];
-            const LightTerms t = light_terms<F>(light, p, n, view, has_view, m);
-            if (!t.lit || t.scale.raw == 0) continue;
-            for (std::size_t c = 0; c < 3; ++c) {
-                // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.
-                const u1_15 surface = mul<u1_15>(m.kd[c], t.ndl) + mul<u1_15>(m.ks[c], t.power);
-                // Directional lights have scale 1, by which mul() is the identity.
-                const u1_15 scaled = F.point_lights || F.spot_lights ? mul<u1_15>(surface, t.scale) : surface;
-                acc[c] = acc[c] + mul<u8_24>(scaled, light.intensity[c]);
-            }
-        }
-    }
-    Rgb<u1_15> out{};
-    for (std::size_t c = 0; c < 3; ++c) {
-        out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
-    }
-    return out;
-}
-
 // The model under directional lights and Phong's specular term, for Phong shading: per pixel, from the
 // interpolated normal n (q2_30 raw, any length) and the view-space position p (raw, any fixed scale with
-// |p| < 2^31 per component: only the direction to the eye is used). Each vector is scaled by a power of two into [1, 2) · 2^30 in length (exact
-// shifts), so one inverse root (two Newton steps, 2^-25) and three products make it a unit vector; then
+// |p| < 2^31 per component: only the direction to the eye is used). Each vector is scaled by a power of two
+// into [1, 2) · 2^30 in length (exact shifts), so one inverse root (two Newton steps, 2^-25) and three
+// products make it a unit vector; then
 // N·L, and R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V) without forming R. Colours: Ip·kd and
 // Ip·ks are formed once per object (exact, 26 fraction bits), and each channel is ambient + Σ Ip·kd·(N·L) +
 // Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at 1 (illuminate() rounds each
@@ -250,17 +221,37 @@ struct DirectionalPhong {
 template <Features F = all_features, typename Dir, int MaxLights>
 constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
                                 const LightSet<MaxLights>& lights) {
+    Rgb<u8_24> acc{};
+    for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
+
     // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
     // used as they are: |N|^2 within 2^-(F-4) of 1 costs one dot product instead of a normalisation.
     const Dir n2 = dot(s.normal, s.normal);
     constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
     const Vec3<Dir> n = (n2.raw > one - tol && n2.raw < one + tol) ? s.normal : normalize(s.normal);
-    // The eye vector only matters for the specular term.
-    Vec3<Dir> view{};
-    if constexpr (F.specular()) {
-        if (!is_zero(n)) view = direction_between<Dir, false>(s.position, eye).direction;
+    if (!is_zero(n)) {
+        // The eye vector only matters for the specular term.
+        Vec3<Dir> view{};
+        if constexpr (F.specular()) view = direction_between<Dir, false>(s.position, eye).direction;
+        const bool has_view = !is_zero(view);  // zero only for the eye itself
+        const int count = lights.count < MaxLights ? lights.count : MaxLights;
+        for (int i = 0; i < count; ++i) {
+            const Light& light = lights.light[static_cast<unsigned>(i)];
+            const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view, has_view, m);
+            if (!t.lit || t.scale.raw == 0) continue;
+            for (std::size_t c = 0; c < 3; ++c) {
+                // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.
+                const u1_15 surface = mul<u1_15>(m.kd[c], t.ndl) + mul<u1_15>(m.ks[c], t.power);
+                const u1_15 scaled = mul<u1_15>(surface, t.scale);
+                acc[c] = acc[c] + mul<u8_24>(scaled, light.intensity[c]);
+            }
+        }
     }
-    return detail::illuminate_unit<F>(s.position, n, view, m, lights);
+    Rgb<u1_15> out{};
+    for (std::size_t c = 0; c < 3; ++c) {
+        out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
+    }
+    return out;
 }
 
 }  // namespace glint

@@ -294,7 +294,14 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     if constexpr (F.point_lights || F.spot_lights) {
         for (int i = 0; i < lights.count && i < MaxLights; ++i) directional = directional && lights.light[static_cast<unsigned>(i)].type == LightType::directional;
     }
-    const detail::DirectionalPhong<MaxLights> model(mat, lights, F.phong_specular);
+    // A Blinn-Phong highlight needs the half vector's root per pixel: the general path (unless Blinn-Phong is not
+    // compiled in, when it adds nothing).
+    const bool fast_specular = !mat.has_specular() || mat.model == SpecularModel::phong || !F.blinn_specular;
+    struct NoModel {
+        constexpr NoModel(const Material&, const LightSet<MaxLights>&, bool) {}
+    };
+    using Model = std::conditional_t<F.phong && F.phong_directional, detail::DirectionalPhong<MaxLights>, NoModel>;
+    const Model model(mat, lights, F.phong_specular && mat.model == SpecularModel::phong);
     for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.full_height(), scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
         const RasterWindow window{target.frame.width, target.row_begin, target.row_begin + target.frame.height};
@@ -369,10 +376,10 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 });
                 return;
             }
-            if constexpr (F.phong) {
+            if constexpr (F.phong && F.phong_directional) {
                 // Directional lights only (the common case, and every baked scene without positional lights):
                 // normal and position as exact planes, evaluated per pixel, then one inverse root each.
-                if (obj.shading == Shading::phong && directional && !correct && (!mat.has_specular() || mat.model == SpecularModel::phong)) {
+                if (obj.shading == Shading::phong && directional && !correct && fast_specular) {
                     const detail::TriangleBox box = detail::measure(sv);
                     if (box.area_signed == 0) return;  // draws nothing
                     if (box.narrow) {
@@ -383,7 +390,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                             const std::int32_t v[6] = {ck.normal.x.raw, ck.normal.y.raw, ck.normal.z.raw,
                                                        ck.position.x.raw, ck.position.y.raw, ck.position.z.raw};
                             for (int a = 0; a < 6; ++a) values[a][k] = v[a];
-                            for (int a = 3; a < 6; ++a) p_max = detail::max3(p_max, v[a], -(v[a] + 1));  // |v| - 1 for negative v
+                            for (int a = 3; a < 6; ++a) p_max = detail::max3(p_max, v[a], ~v[a]);  // ~v = |v| - 1 for negative v
                         }
                         // Only the eye vector's direction matters: the position is read scaled by a power of
                         // two, up to 2^15 (more fraction bits), as far as keeps the corners below 2^30, and
@@ -402,6 +409,15 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     }
                 }
             }
+            // The rest: exact weights per pixel, for perspective-correct Gouraud and the Phong shading that the
+            // directional path above does not take. Not compiled for Phong under directional lights alone.
+            // (Kept with Gouraud even without perspective correction, where it is never reached: without it,
+            // GCC 12 allocates the Gouraud triangle loop's registers worse, +1 % on Cortex-M3.)
+            constexpr bool general_phong = F.phong && (!F.phong_directional || F.point_lights || F.spot_lights || F.perspective_correct ||
+                                                       F.blinn_specular || F.wide_triangles);
+            if constexpr (!general_phong && !F.gouraud) {
+                return;  // cannot happen: see above
+            } else {
             detail::Corner c[3];
             for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);
             std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
@@ -416,12 +432,13 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 Rgb<u1_15> colour{};
                 if (F.gouraud && obj.shading == Shading::gouraud) {
                     colour = detail::blend_colour(l, c);
-                } else if constexpr (F.phong) {
+                } else if constexpr (general_phong) {
                     const detail::Corner here = detail::blend_geometry(l, c);
                     colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
                 }
                 Format::store(target.frame.at(fr.x, fr.y - band), colour);
             });
+            }
         }
     }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands);
 }
