@@ -7,7 +7,10 @@
 //   - Flat: the model once per triangle, at its centroid, with the normal of its plane. Gouraud: the model
 //     at each corner (with one normal per vertex: once per vertex and frame, and only for vertices of drawn
 //     triangles), colours interpolated. Phong: normals and positions interpolated, the normal renormalised
-//     and the model evaluated at every pixel, with the per-pixel eye vector.
+//     and the model evaluated at every pixel, with the per-pixel eye vector. When every light is directional
+//     (and Features::phong_directional), normal and position are read from exact planes (raster.hpp's
+//     AttributePlanes) and the model is detail::DirectionalPhong (illumination.hpp); otherwise exact
+//     weights per pixel and illuminate().
 //   - Back faces: an unclipped triangle by its snapped screen winding (two 32 x 32-bit products), a clipped
 //     one by its view-space plane (geometry.hpp).
 //   - Interpolation is linear in screen space (the lecture's); with perspective_correct the weights are
