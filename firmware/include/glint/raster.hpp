@@ -31,7 +31,8 @@
 //     bit (the stepped values restart from exact ones on rows that are multiples of 16, so every value is a
 //     function of the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
-//   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps), up to six 32-bit
+//   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps; none when nothing is
+//     interpolated, as for flat shading without a depth buffer, which steps no plane at all), up to six 32-bit
 //     divisions (the edges) and two scalings per attribute (its steps); per row two edge steps and one
 //     multiply-add per attribute, every 16th row the exact values; per pixel the depth test and one addition
 //     per stepped attribute.
@@ -82,6 +83,7 @@ constexpr I ceil_div(I n, I d) {  // d > 0
 struct Reciprocal {
     std::uint64_t m = 0;
     int shift = 0;
+    constexpr Reciprocal() = default;
     explicit constexpr Reciprocal(std::uint64_t a) {
         const int b = bit_length(a);  // a in [2^(b-1), 2^b)
         const std::uint64_t an = b > 32 ? a >> (b - 32) : a << (32 - b);  // in [2^31, 2^32)
@@ -240,16 +242,21 @@ struct AttributePlanes {
 // bits) stepping by `step` per pixel; the accumulators and steps are locals whose address is never taken,
 // so they stay in registers across the pixel stores (which, through uint8_t pointers, may alias anything
 // addressable).
-template <int Stepped>
-inline constexpr std::size_t stepped_count = static_cast<std::size_t>(Stepped) + 1;  // with depth
-template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
-[[gnu::always_inline]] constexpr void draw_span(const std::uint32_t (&start)[stepped_count<Stepped>],
-                                                const std::uint32_t (&step)[stepped_count<Stepped>], int row, int c0,
+// The planes a walk steps: depth first when compiled in (Depth), then the Stepped attributes; arrays of them
+// have at least one element.
+template <int Stepped, bool Depth>
+inline constexpr std::size_t plane_count = static_cast<std::size_t>(Stepped) + (Depth ? 1 : 0);
+template <int Stepped, bool Depth>
+inline constexpr std::size_t plane_array = plane_count<Stepped, Depth> > 0 ? plane_count<Stepped, Depth> : 1;
+template <int Stepped, bool Depth, bool Weights, bool Test, typename I, typename Shade>
+[[gnu::always_inline]] constexpr void draw_span(const std::uint32_t (&start)[plane_array<Stepped, Depth>],
+                                                const std::uint32_t (&step)[plane_array<Stepped, Depth>], int row, int c0,
                                                 int c1, std::uint16_t* z, I n1, I n2, I n1_dx, I n2_dx, const Reciprocal& inv_area,
                                                 Shade& shade) {
-    constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
+    static_assert(Depth || !Test, "draw_span: the depth test needs the depth plane");
+    constexpr std::size_t N = plane_count<Stepped, Depth>, D = Depth ? 1 : 0;
     Shade pixel = shade;  // what it captures by value stays in registers across the pixel stores
-    std::uint32_t a[N], st[N];
+    std::uint32_t a[plane_array<Stepped, Depth>], st[plane_array<Stepped, Depth>];
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
         a[k] = start[k];
@@ -258,7 +265,7 @@ template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
     BasicFragment<Stepped> f;
     f.y = row;
     for (int c = c0; c < c1; ++c) {
-        const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
+        const auto z16 = static_cast<std::uint16_t>(Depth ? a[0] >> step_bits : 0);  // rounding bias included
         if (!Test || z16 < z[c]) {
             if (Test) z[c] = z16;
             f.x = c;
@@ -270,7 +277,7 @@ template <int Stepped, bool Weights, bool Test, typename I, typename Shade>
                 f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
             }
 #pragma GCC unroll 8
-            for (std::size_t k = 1; k < N; ++k) f.value[k - 1] = a[k];
+            for (std::size_t k = D; k < N; ++k) f.value[k - D] = a[k];
             pixel(static_cast<const BasicFragment<Stepped>&>(f));
         }
 #pragma GCC unroll 8
@@ -325,22 +332,23 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         return sign * (static_cast<I>(dx10) * ay - ax * static_cast<I>(dy10));
     };
     const std::int64_t n1_dx = sign * 16 * dy20, n2_dx = -sign * 16 * dy10, n1_dy = -sign * 16 * dx20, n2_dy = sign * 16 * dx10;
-    const Reciprocal inv_area(static_cast<std::uint64_t>(area));
-
-    // Depth and the stepped attributes as planes over the screen: the value at vertex 0, the differences,
-    // and the change per pixel to the right (sx) and per row down (sy), rounded once per triangle, with 14
-    // fraction bits below the raw unit (and half a unit added: a raw unit is acc >> 14).
-    constexpr std::size_t N = static_cast<std::size_t>(Stepped) + 1;
+    // Depth (when compiled in) and the stepped attributes as planes over the screen: the value at vertex 0,
+    // the differences, and the change per pixel to the right (sx) and per row down (sy), rounded once per
+    // triangle, with 14 fraction bits below the raw unit (and half a unit added: a raw unit is acc >> 14).
+    // Without any (flat shading without a depth buffer), no reciprocal either.
+    constexpr std::size_t N = plane_count<Stepped, Depth>, D = Depth ? 1 : 0, M = plane_array<Stepped, Depth>;
+    Reciprocal inv_area;
+    if constexpr (N > 0 || Weights) inv_area = Reciprocal(static_cast<std::uint64_t>(area));
     constexpr std::int64_t steep = std::int64_t{1} << 29;  // see below
-    std::int32_t d1[N] = {}, d2[N] = {};  // (initialised: GCC cannot see that the loop below fills them)
-    std::uint32_t base[N] = {}, sx[N] = {}, sy[N] = {};
+    std::int32_t d1[M] = {}, d2[M] = {};  // (initialised: GCC cannot see that the loop below fills them)
+    std::uint32_t base[M] = {}, sx[M] = {}, sy[M] = {};
     // The wide walk (guard-band triangles, rare) takes the exact values at every span's start: its spans lie
     // far from the box's corner, where the reciprocal's relative error would show.
     bool exact_spans = !std::is_same_v<I, std::int32_t>;
     for (std::size_t k = 0; k < N; ++k) {
-        const std::int32_t a0 = k == 0 ? v[0].z : values[k - 1][0];
-        d1[k] = (k == 0 ? v[1].z : values[k - 1][1]) - a0;
-        d2[k] = (k == 0 ? v[2].z : values[k - 1][2]) - a0;
+        const std::int32_t a0 = k < D ? v[0].z : values[k - D][0];
+        d1[k] = (k < D ? v[1].z : values[k - D][1]) - a0;
+        d2[k] = (k < D ? v[2].z : values[k - D][2]) - a0;
         base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
         // |n_dx|, |n_dy| < 2^25: 32-bit operands.
         auto grad = [&](std::int64_t n1_d, std::int64_t n2_d) {
@@ -354,7 +362,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // The exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A, one rounding.
     // At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is harmless,
     // since the accumulators wrap and the values reached inside the triangle are in range.
-    auto exact = [&](std::uint32_t (&acc)[N], std::int64_t px, std::int64_t py) {
+    auto exact = [&](std::uint32_t (&acc)[M], std::int64_t px, std::int64_t py) {
         const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
         auto weighted = [&](std::size_t k) -> std::int64_t {
             if constexpr (std::is_same_v<I, std::int32_t>)  // the narrow walk: n1, n2 fit 32 bits
@@ -422,12 +430,14 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             if ((row & (anchor_rows - 1)) == 0) break;  // rows >= 0: a multiple of anchor_rows (a power of two)
         }
         // The spans' starting values, all at once: a loop with little else live.
-        std::uint32_t start[anchor_rows][N];
-        if (exact_spans) {
+        std::uint32_t start[anchor_rows][M];
+        if constexpr (N == 0) {
+            // nothing to start from
+        } else if (exact_spans) {
             for (int i = 0; i < n; ++i)
                 if (spans[i][0] < spans[i][1]) exact(start[i], 16 * (std::int64_t{spans[i][0]} - ox) + 8, std::int64_t{chunk_y} + 16 * i);
         } else {
-            std::uint32_t at_o[N];  // the values at column o, from the chunk's first row down
+            std::uint32_t at_o[M];  // the values at column o, from the chunk's first row down
             exact(at_o, 16 * o_rel + 8, chunk_y);
             for (int i = 0; i < n; ++i) {
                 const std::uint32_t dc = static_cast<std::uint32_t>(spans[i][0] - ox_i) - o_col;  // >= 0 (where drawn)
@@ -448,10 +458,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
                 n2 = static_cast<I>(n2_at(16 * (std::int64_t{c0} - ox) + 8, std::int64_t{chunk_y} + 16 * i));
             }
             if (test_depth)
-                draw_span<Stepped, Weights, true>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), depth + (y_px - win.row_begin) * win.width,
+                draw_span<Stepped, Depth, Weights, Depth>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), depth + (y_px - win.row_begin) * win.width,
                                                   n1, n2, static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, shade);
             else
-                draw_span<Stepped, Weights, false>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), nullptr, n1, n2,
+                draw_span<Stepped, Depth, Weights, false>(start[i], sx, y_px, static_cast<int>(c0), static_cast<int>(c1), nullptr, n1, n2,
                                                    static_cast<I>(n1_dx), static_cast<I>(n2_dx), inv_area, shade);
         }
         if (row >= row_end) return;
