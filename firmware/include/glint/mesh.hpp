@@ -47,15 +47,17 @@ constexpr TriangleCross triangle_cross(const Vec3<q16_16>& p0, const Vec3<q16_16
     std::int64_t a[3] = {std::int64_t{p1.x.raw} - p0.x.raw, std::int64_t{p1.y.raw} - p0.y.raw, std::int64_t{p1.z.raw} - p0.z.raw};
     std::int64_t b[3] = {std::int64_t{p2.x.raw} - p0.x.raw, std::int64_t{p2.y.raw} - p0.y.raw, std::int64_t{p2.z.raw} - p0.z.raw};
     TriangleCross c;
-    std::int64_t* edges[2] = {a, b};
-    for (std::int64_t* e : edges) {
-        const int sh = excess_bits(e[0], e[1], e[2], 30);
-        for (int k = 0; k < 3; ++k) e[k] >>= sh;
+    // Each edge brought below 2^30 (exact for the common edges, which are), so the products are 32 x 32-bit.
+    std::int32_t e[2][3];
+    const std::int64_t* edges[2] = {a, b};
+    for (int i = 0; i < 2; ++i) {
+        const int sh = excess_bits(edges[i][0], edges[i][1], edges[i][2], 30);
+        for (int k = 0; k < 3; ++k) e[i][k] = static_cast<std::int32_t>(edges[i][k] >> sh);
         c.shift += sh;
     }
-    c.x = a[1] * b[2] - a[2] * b[1];
-    c.y = a[2] * b[0] - a[0] * b[2];
-    c.z = a[0] * b[1] - a[1] * b[0];
+    c.x = mul_wide(e[0][1], e[1][2]) - mul_wide(e[0][2], e[1][1]);
+    c.y = mul_wide(e[0][2], e[1][0]) - mul_wide(e[0][0], e[1][2]);
+    c.z = mul_wide(e[0][0], e[1][1]) - mul_wide(e[0][1], e[1][0]);
     return c;
 }
 

@@ -302,13 +302,14 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
 
     // Rows whose centre y satisfies top.y <= y < bot.y, inside the window.
-    std::int64_t first = ceil_div<std::int64_t>(std::int64_t{v[i0].y} - 8, 16);
-    std::int64_t last = ceil_div<std::int64_t>(std::int64_t{v[i2].y} - 8, 16);
+    // ceil((y - 8) / 16) by an arithmetic shift (|y| < 2^21: no overflow, and >> floors negative values too).
+    std::int32_t first = (v[i0].y + 7) >> 4;
+    std::int32_t last = (v[i2].y + 7) >> 4;
     if (first < win.row_begin) first = win.row_begin;
     if (last > win.row_end) last = win.row_end;
     if (first >= last) return;
-    int row = static_cast<int>(first);  // within the window from here on
-    const int row_end = static_cast<int>(last);
+    int row = first;  // within the window from here on
+    const int row_end = last;
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
     const std::int64_t ox = box.minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
