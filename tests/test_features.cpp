@@ -2,6 +2,9 @@
 // one, and what is left out behaves as absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "../sim/render/prepare.hpp"
@@ -51,6 +54,34 @@ TEST(Features, SpecialisedRendererDrawsTheSamePixels) {
     EXPECT_EQ(draw<standard_flat>("standard.toml", sim::Shading::flat), draw<all_features>("standard.toml", sim::Shading::flat));
     EXPECT_EQ(draw<specular_phong>("standard_specular.toml", sim::Shading::phong),
               draw<all_features>("standard_specular.toml", sim::Shading::phong));
+}
+
+// Phong under directional lights: its own path (planes, detail::DirectionalPhong) against the general one
+// (exact weights, illuminate()), in RGB565 on the standard scene and on the coarse highlight scene. They
+// round differently, so pixels may differ, by one RGB565 level at most; and they must differ somewhere, or
+// the switch would not switch.
+TEST(Features, DirectionalPhongPathAgreesWithTheGeneralOne) {
+    constexpr Features general{.phong_directional = false};
+    std::size_t differ_anywhere = 0;
+    for (const char* file : {"standard_specular.toml", "coarse_highlight.toml", "exponents.toml"}) {
+        const auto fast = draw<all_features>(file, sim::Shading::phong), slow = draw<general>(file, sim::Shading::phong);
+        ASSERT_EQ(fast.size(), slow.size());
+        int max_level = 0;
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < fast.size(); i += 2) {
+            const unsigned a = fast[i] | (fast[i + 1] << 8), b = slow[i] | (slow[i + 1] << 8);
+            if (a == b) continue;
+            ++differ;
+            const int dr = std::abs(static_cast<int>(a >> 11) - static_cast<int>(b >> 11));
+            const int dg = std::abs(static_cast<int>((a >> 5) & 63) - static_cast<int>((b >> 5) & 63));
+            const int db = std::abs(static_cast<int>(a & 31) - static_cast<int>(b & 31));
+            max_level = std::max({max_level, dr, dg, db});
+        }
+        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, differ, fast.size() / 2, max_level);
+        EXPECT_LE(max_level, 1) << file;
+        differ_anywhere += differ;
+    }
+    EXPECT_GT(differ_anywhere, 0u) << "the two paths drew the same pixels everywhere: is the switch still switching?";
 }
 
 TEST(Features, WhatIsLeftOutBehavesAsAbsent) {
