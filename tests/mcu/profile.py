@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Where a benchmark image's instructions go: QEMU's execution trace of a firmware image, per function.
 
-    python3 tests/mcu/profile.py IMAGE.elf [--top 12] [--classes 8] [--qemu qemu-system-arm] [--machine mps2-an385]
+    python3 tests/mcu/profile.py IMAGE.elf [--top 12] [--classes 8] [--annotate NAME] [--qemu qemu-system-arm] [--machine mps2-an385]
 
 Runs the image once under QEMU with `-d in_asm,exec,nochain` (every translated block's instructions, every
 block executed), counts each instruction's executions and sums them per function (arm-none-eabi-nm -S).
@@ -33,6 +33,8 @@ def main():
     ap.add_argument("--machine", default="mps2-an385")
     ap.add_argument("--nm", default="arm-none-eabi-nm")
     ap.add_argument("--timeout", type=int, default=1200)
+    ap.add_argument("--annotate", metavar="TEXT", help="also print the disassembly of the functions whose name contains "
+                    "TEXT, each instruction with its execution count")
     a = ap.parse_args()
     for tool in (a.qemu, a.nm):
         if shutil.which(tool) is None:
@@ -105,6 +107,18 @@ def main():
         print(f"{t:14,} {100 * t / total:5.1f} %  {short}")
         for count, k in sorted(classes.items(), key=lambda ck: -ck[0] * ck[1])[:a.classes]:
             print(f"{'':22}count {count:9,} x {k:4} instructions = {count * k:,}")
+    if a.annotate:
+        objdump = a.nm.replace("nm", "objdump")
+        for start, size, name in symbols:
+            if a.annotate not in name:
+                continue
+            dis = subprocess.run([objdump, "-d", "--no-show-raw-insn", f"--start-address={start}", f"--stop-address={start + size}", a.elf],
+                                 stdout=subprocess.PIPE, text=True, check=True).stdout
+            print(f"\n{name}:")
+            for line in dis.splitlines():
+                m = re.match(r"\s*([0-9a-f]+):\s*(.*)", line)
+                if m:
+                    print(f"{per_address.get(int(m.group(1), 16), 0):10,}  {m.group(1)}: {m.group(2)}")
     return 0
 
 
