@@ -18,6 +18,9 @@
 //   - Error (q2_30, n <= 1024, Ip <= 1.5): <= 0.5 LSB of an 8-bit channel before the final rounding, asserted
 //     over 10^6 random cases against the double-precision judge in sim/reference (tests/test_illumination.cpp).
 //   - The number of lights is bounded at compile time by LightSet<Max>.
+//   - detail::DirectionalPhong is the same model for Phong shading under directional lights only, from raw
+//     interpolated vectors, with one inverse root per vector and no per-light dispatch; its error against
+//     the judge is measured the same way (tests/test_illumination.cpp).
 #pragma once
 
 #include <cstddef>
@@ -123,8 +126,8 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 // interpolated normal n (q2_30 raw, any length) and the view-space position p (raw, any fixed scale with
 // |p| < 2^31 per component: only the direction to the eye is used). Each vector is scaled by a power of two
 // into [1, 2) · 2^30 in length (exact shifts), so one inverse root (two Newton steps, 2^-25) and three
-// products make it a unit vector; then
-// N·L, and R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V) without forming R. Colours: Ip·kd and
+// products make it a unit vector; then N·L, and R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V)
+// without forming R. Colours: Ip·kd and
 // Ip·ks are formed once per object (exact, 26 fraction bits), and each channel is ambient + Σ Ip·kd·(N·L) +
 // Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at 1 (illuminate() rounds each
 // product; the results differ by rounding only, and this is the closer one). A normal shorter than 2^-16

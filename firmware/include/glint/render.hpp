@@ -22,7 +22,6 @@
 //   - Gouraud and Phong need normals in the mesh (normals.hpp estimates them); flat needs none.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <type_traits>
 
@@ -421,26 +420,26 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             if constexpr (!general_phong && !F.gouraud) {
                 return;  // cannot happen: see above
             } else {
-            detail::Corner c[3];
-            for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);
-            std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
-            if (correct) {
-                std::int64_t wmin = clip[0]->w;
-                for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
-                for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping (geometry.hpp)
-            }
-            rasterize<0, true, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [&](const Fragment& fr) {
-                q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
-                if (correct) correct_perspective(l, inv_w);
-                Rgb<u1_15> colour{};
-                if (F.gouraud && obj.shading == Shading::gouraud) {
-                    colour = detail::blend_colour(l, c);
-                } else if constexpr (general_phong) {
-                    const detail::Corner here = detail::blend_geometry(l, c);
-                    colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                detail::Corner c[3];
+                for (int k = 0; k < 3; ++k) c[k] = identity ? corner[k] : detail::blend_corner(clip[k]->b, corner);
+                std::int64_t inv_w[3] = {std::int64_t{1} << 30, std::int64_t{1} << 30, std::int64_t{1} << 30};
+                if (correct) {
+                    std::int64_t wmin = clip[0]->w;
+                    for (int k = 1; k < 3; ++k) wmin = clip[k]->w < wmin ? clip[k]->w : wmin;
+                    for (int k = 0; k < 3; ++k) inv_w[k] = (wmin << 30) / clip[k]->w;  // w >= near > 0 after clipping (geometry.hpp)
                 }
-                Format::store(target.frame.at(fr.x, fr.y - band), colour);
-            });
+                rasterize<0, true, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [&](const Fragment& fr) {
+                    q2_30 l[3] = {q2_30::from_raw(static_cast<std::int32_t>((std::int64_t{1} << 30) - fr.l1.raw - fr.l2.raw)), fr.l1, fr.l2};
+                    if (correct) correct_perspective(l, inv_w);
+                    Rgb<u1_15> colour{};
+                    if (F.gouraud && obj.shading == Shading::gouraud) {
+                        colour = detail::blend_colour(l, c);
+                    } else if constexpr (general_phong) {
+                        const detail::Corner here = detail::blend_geometry(l, c);
+                        colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                    }
+                    Format::store(target.frame.at(fr.x, fr.y - band), colour);
+                });
             }
         }
     }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands);

@@ -98,23 +98,6 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     return static_cast<std::uint32_t>(y);
 }
 
-// 1/sqrt(s) for s > 0 as y · 2^-(30 + h), y in Q30 within 2^-25 relative (two Newton steps: what a unit
-// vector for shading needs, see unit_component); for s >= 4, h >= 0. About 30 instructions on Cortex-M3.
-struct InverseRoot {
-    std::uint32_t y = 0;
-    int h = 0;
-};
-constexpr InverseRoot inverse_root(std::uint64_t s) {
-    const int b = bit_length(s);  // s in [2^(b-1), 2^b)
-    const int k = (b - 31) & ~1;  // even, and s / 2^k in [2^30, 2^32): Q30 in [1, 4)
-    const auto m = static_cast<std::uint32_t>(k >= 0 ? s >> k : s << -k);
-    return {rsqrt_1_4<30, 2>(m), (30 + k) / 2};
-}
-// Component c of a vector whose squared length (in c's units squared) had inverse root r, as q2_30.
-constexpr q2_30 unit_component(std::int64_t c, const InverseRoot& r) {  // |c| < 2^32
-    return q2_30::from_raw(saturate<std::int32_t>(round_shift(c * std::int64_t{r.y}, r.h)));
-}
-
 // Direction of (x, y, z), whose raw integers are in units of 2^-in_frac, into format T; and its length
 // (WithLength; otherwise the length is left zero, which saves the root and its normalisation).
 template <typename T, bool WithLength = true>
