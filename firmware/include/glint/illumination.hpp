@@ -162,7 +162,7 @@ struct DirectionalPhong {
     }
 
     // Unit vector of (x, y, z), |.| < 2^31 each and s = x² + y² + z² > 0, as q2_30 raw.
-    static constexpr void unit(const std::int32_t (&v)[3], std::uint64_t s, std::int32_t (&out)[3]) {
+    [[gnu::always_inline]] static constexpr void unit(const std::int32_t (&v)[3], std::uint64_t s, std::int32_t (&out)[3]) {
         // s · 4^e in [2^60, 2^62): the components times 2^e then fit 32 bits.
         const int e = (62 - bit_length(s)) >> 1;  // arithmetic: -1 when s >= 2^62
         const std::uint64_t sn = e >= 0 ? s << (2 * e) : s >> 2;
@@ -177,7 +177,7 @@ struct DirectionalPhong {
         return static_cast<std::int32_t>((mul_wide(a[0], b[0]) + mul_wide(a[1], b[1]) + mul_wide(a[2], b[2]) + (std::int64_t{1} << 29)) >> 30);
     }
 
-    constexpr Rgb<u1_15> operator()(const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
+    [[gnu::always_inline]] constexpr Rgb<u1_15> operator()(const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
         std::uint64_t acc[3] = {ambient[0], ambient[1], ambient[2]};
         auto square = [](std::int32_t c) { return static_cast<std::uint64_t>(mul_wide(c, c)); };
         const std::uint64_t nn = square(n[0]) + square(n[1]) + square(n[2]);
