@@ -17,7 +17,7 @@ struct Quantized {
     std::vector<Vec3<q16_16>> pos;
     std::vector<std::uint16_t> index;
     MeshView view() const {
-        return {pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), static_cast<std::uint16_t>(index.size() / 3), nullptr, nullptr};
+        return {pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), static_cast<std::uint16_t>(index.size() / 3), 0, nullptr, nullptr};
     }
 };
 

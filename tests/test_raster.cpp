@@ -147,7 +147,7 @@ TEST(Raster, GeometryStageHandlesExtremeTriangles) {
     proj.far = q16_16::from_raw(30000 << 16);
     Affine identity;
     for (int k = 0; k < 3; ++k) identity.m[k][k] = q16_16::one();
-    MeshView mesh{pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), static_cast<std::uint16_t>(index.size() / 3), nullptr, nullptr};
+    MeshView mesh{pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), static_cast<std::uint16_t>(index.size() / 3), 0, nullptr, nullptr};
     auto run = [&] {
         std::vector<int> image(64 * 48, 0);
         std::vector<std::uint16_t> depth(64 * 48, 0xFFFF);

@@ -25,7 +25,7 @@ TEST(Validate, TheBakedStandardScenePasses) {
 TEST(Validate, MeshProblemsAreFoundWhereTheyAre) {
     const Vec3<q16_16> positions[3] = {};
     std::vector<std::uint16_t> index = {0, 1, 2, 2, 1, 0, 1, 3, 0};  // index 3 at position 7
-    MeshView m{positions, 3, index.data(), 3, nullptr, nullptr};
+    MeshView m{positions, 3, index.data(), 3, 0, nullptr, nullptr};
     const Check c = check_mesh(m);
     EXPECT_EQ(c.problem, Problem::mesh_index_range);
     EXPECT_EQ(c.where, 7u);
@@ -42,6 +42,27 @@ TEST(Validate, MeshProblemsAreFoundWhereTheyAre) {
     MeshView orphan = m;
     orphan.normal_index = normal_index;
     EXPECT_EQ(check_mesh(orphan).problem, Problem::mesh_normal_index_without_normals);
+
+    // Normals per corner: normal_count given, every normal index below it.
+    const Vec3<q2_30> normals[4] = {};
+    std::uint16_t corner_index[9] = {0, 1, 2, 3, 0, 1, 2, 3, 0};
+    MeshView corners = m;
+    corners.normals = normals;
+    corners.normal_index = corner_index;
+    EXPECT_EQ(check_mesh(corners).problem, Problem::mesh_normal_count) << "per corner without normal_count";
+    corners.normal_count = 4;
+    EXPECT_TRUE(check_mesh(corners).ok());
+    corner_index[5] = 4;
+    const Check bad_normal = check_mesh(corners);
+    EXPECT_EQ(bad_normal.problem, Problem::mesh_normal_index_range);
+    EXPECT_EQ(bad_normal.where, 5u);
+    // Normals per vertex: normal_count not given (taken as vertex_count), or at least vertex_count.
+    MeshView per_vertex = m;
+    per_vertex.normals = normals;
+    EXPECT_TRUE(check_mesh(per_vertex).ok());
+    per_vertex.normal_count = static_cast<std::uint16_t>(m.vertex_count - 1);
+    EXPECT_EQ(check_mesh(per_vertex).problem, Problem::mesh_normal_count);
+    EXPECT_STRNE(describe(Problem::mesh_normal_index_range), "unknown problem");
     MeshView empty{};
     EXPECT_TRUE(check_mesh(empty).ok());
 }

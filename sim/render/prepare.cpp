@@ -85,9 +85,10 @@ Vec3<T> vec(const Scene& s, const Real3& v, const std::string& what) {
 MeshView PreparedObject::view() const {
     if (!vertex_normals.empty())
         return {positions.data(), static_cast<std::uint16_t>(positions.size()), index.data(),
-                static_cast<std::uint16_t>(index.size() / 3), vertex_normals.data(), nullptr};
+                static_cast<std::uint16_t>(index.size() / 3), static_cast<std::uint16_t>(vertex_normals.size()), vertex_normals.data(), nullptr};
     return {positions.data(), static_cast<std::uint16_t>(positions.size()), index.data(),
-            static_cast<std::uint16_t>(index.size() / 3), corner_normals.data(), corner_index.data()};
+            static_cast<std::uint16_t>(index.size() / 3), static_cast<std::uint16_t>(corner_normals.size()), corner_normals.data(),
+            corner_index.data()};
 }
 
 glint::Shading PreparedObject::core_shading() const {
@@ -184,7 +185,7 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
         if (corners > 65535) throw SceneError(scene.source, 0, name, "more than 21845 triangles (65535 corners)");
 
         MeshView view{o.positions.data(), static_cast<std::uint16_t>(o.positions.size()), o.index.data(),
-                      static_cast<std::uint16_t>(corners / 3), nullptr, nullptr};
+                      static_cast<std::uint16_t>(corners / 3), 0, nullptr, nullptr};
         if (desc.use_mesh_normals && !mesh.normals.empty()) {
             for (std::size_t c = 0; c < corners; ++c)
                 o.corner_normals[c] = vec<q2_30>(scene, normalized(mesh.normals[o.index[c]]), name + " normal");

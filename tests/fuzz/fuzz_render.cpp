@@ -287,7 +287,7 @@ void decode(Bytes& in, Case& c) {
     for (unsigned i = 0; i < vertices; ++i) c.positions.push_back(position(in));
     for (unsigned i = 0; i < 3 * triangles; ++i) c.index.push_back(static_cast<std::uint16_t>(in.below(vertices)));
     MeshView mesh{c.positions.data(), static_cast<std::uint16_t>(vertices), c.index.data(), static_cast<std::uint16_t>(triangles),
-                  nullptr, nullptr};
+                  0, nullptr, nullptr};
 
     switch (in.below(4)) {
         case 0:  // none: Gouraud and Phong use the face normal
@@ -305,6 +305,7 @@ void decode(Bytes& in, Case& c) {
             for (unsigned i = 0; i < 3 * triangles; ++i) c.normal_index.push_back(static_cast<std::uint16_t>(in.below(count)));
             mesh.normals = c.normals.data();
             mesh.normal_index = c.normal_index.data();
+            mesh.normal_count = static_cast<std::uint16_t>(c.normals.size());
             break;
         }
         default: {  // estimated from the mesh (normals.hpp), per corner
@@ -325,6 +326,7 @@ void decode(Bytes& in, Case& c) {
             for (unsigned i = 0; i < 3 * triangles; ++i) c.normal_index.push_back(static_cast<std::uint16_t>(i));
             mesh.normals = c.normals.data();
             mesh.normal_index = c.normal_index.data();
+            mesh.normal_count = static_cast<std::uint16_t>(c.normals.size());
             break;
         }
     }

@@ -5,7 +5,8 @@
 //     the front (outside). Polygons are triangulated before they get here (fans, by the loader or baker).
 //   - Normals are optional. Either one per vertex (normal_index == nullptr: corner k of triangle t uses
 //     normals[index[3t + k]]), or per corner through normal_index (3 per triangle), which is how a crease
-//     keeps a cube's faces flat while its 8 positions stay shared.
+//     keeps a cube's faces flat while its 8 positions stay shared. normal_count says how many there are, so
+//     that check_mesh can check the normal indices; the renderer does not read it.
 //   - Nothing is copied or allocated: a MeshView points into arrays the caller keeps alive (flash on an MCU).
 #pragma once
 
@@ -22,6 +23,8 @@ struct MeshView {
     std::uint16_t vertex_count = 0;
     const std::uint16_t* index = nullptr;  // 3 per triangle
     std::uint16_t triangle_count = 0;
+    std::uint16_t normal_count = 0;                // how many normals (only read by check_mesh, validate.hpp;
+                                                   // beside triangle_count, in what would be padding)
     const Vec3<q2_30>* normals = nullptr;          // optional
     const std::uint16_t* normal_index = nullptr;   // optional: 3 per triangle into normals
 

@@ -24,6 +24,8 @@ enum class Problem : std::uint8_t {
     mesh_no_index,          // triangle_count > 0 without an index array
     mesh_index_range,       // an index not below vertex_count (where: its position in the index array)
     mesh_normal_index_without_normals,
+    mesh_normal_count,      // normals per vertex but normal_count below vertex_count, or per corner without a count
+    mesh_normal_index_range,  // a normal index not below normal_count (where: its position in normal_index)
     projection_near,        // near not above zero
     projection_far,         // far not beyond near
     projection_scale,       // sx or sy not above zero
@@ -46,6 +48,8 @@ constexpr const char* describe(Problem p) {
         case Problem::mesh_no_index: return "mesh: triangles without an index array";
         case Problem::mesh_index_range: return "mesh: a vertex index beyond the vertex count";
         case Problem::mesh_normal_index_without_normals: return "mesh: a normal index array without normals";
+        case Problem::mesh_normal_count: return "mesh: normal_count is below the vertex count (normals per vertex) or not given (normals per corner)";
+        case Problem::mesh_normal_index_range: return "mesh: a normal index beyond normal_count";
         case Problem::projection_near: return "projection: the near plane must be in front of the eye (near > 0)";
         case Problem::projection_far: return "projection: the far plane must be beyond the near plane";
         case Problem::projection_scale: return "projection: the x and y scales must be positive";
@@ -63,6 +67,14 @@ constexpr Check check_mesh(const MeshView& m) {
     if (m.normal_index != nullptr && m.normals == nullptr) return {Problem::mesh_normal_index_without_normals, 0};
     for (std::uint32_t i = 0; i < 3u * m.triangle_count; ++i)
         if (m.index[i] >= m.vertex_count) return {Problem::mesh_index_range, i};
+    if (m.normals != nullptr) {
+        // Per vertex: normal_count 0 (not given) is taken as vertex_count; per corner it must be given.
+        if (m.normal_index == nullptr ? (m.normal_count != 0 && m.normal_count < m.vertex_count) : m.normal_count == 0)
+            return {Problem::mesh_normal_count, 0};
+        if (m.normal_index != nullptr)
+            for (std::uint32_t i = 0; i < 3u * m.triangle_count; ++i)
+                if (m.normal_index[i] >= m.normal_count) return {Problem::mesh_normal_index_range, i};
+    }
     return {};
 }
 
