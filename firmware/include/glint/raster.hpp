@@ -64,7 +64,7 @@ struct BasicFragment {
     int x, y;                    // pixel
     q2_30 l1, l2;                // screen-space weights of vertices 1 and 2 (vertex 0: 1 - l1 - l2); only
                                  // when the weights were asked for
-    std::uint16_t z;
+    std::uint16_t z;             // depth; 0 when the depth test is not compiled in (no depth plane stepped)
     std::uint32_t value[static_cast<std::size_t>(Stepped > 0 ? Stepped : 1)];  // the stepped attributes, with 14 fraction bits
                                                                                 // below their raw units and half a unit added:
                                                                                 // rounded to a raw unit, v >> 14
@@ -480,7 +480,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 //            depth test and one 32-bit addition per attribute.
 //   Wide:    whether triangles of 1024 pixels or more across can occur (only with clipping to the guard
 //            band); without it such a triangle is not drawn.
-//   Depth:   whether the depth test is compiled in (then a null `depth` still disables it at run time).
+//   Depth:   whether the depth test is compiled in (then a null `depth` still disables it at run time);
+//            without it no depth plane is stepped and fragments carry z = 0.
 template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                          Shade&& shade) {
