@@ -69,7 +69,7 @@ TEST(Features, DirectionalPhongPathAgreesWithTheGeneralOne) {
         int max_level = 0;
         std::size_t differ = 0;
         for (std::size_t i = 0; i < fast.size(); i += 2) {
-            const unsigned a = fast[i] | (fast[i + 1] << 8), b = slow[i] | (slow[i + 1] << 8);
+            const unsigned a = fast[i] | (unsigned{fast[i + 1]} << 8), b = slow[i] | (unsigned{slow[i + 1]} << 8);
             if (a == b) continue;
             ++differ;
             const int dr = std::abs(static_cast<int>(a >> 11) - static_cast<int>(b >> 11));
