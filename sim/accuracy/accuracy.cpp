@@ -247,19 +247,18 @@ void run_cases(const ModelOptions& o, ErrorStats& s) {
             rl.push_back(r);
         }
 
-        Rgb<u1_15> fixed;
-        if constexpr (std::is_same_v<Dir, q2_30>) {
-            if (o.directional_phong) {
-                // In view space, as the renderer calls it: the eye at the origin.
-                const std::int32_t nr[3] = {normal.x.raw, normal.y.raw, normal.z.raw};
-                const std::int32_t pr[3] = {p.x.raw - eye.x.raw, p.y.raw - eye.y.raw, p.z.raw - eye.z.raw};
-                fixed = glint::detail::DirectionalPhong<8>(m, set, true)(nr, pr);
-            } else {
-                fixed = illuminate(SurfacePoint<Dir>{p, normal}, eye, m, set);
+        auto evaluate = [&]() -> Rgb<u1_15> {
+            if constexpr (std::is_same_v<Dir, q2_30>) {
+                if (o.directional_phong) {
+                    // In view space, as the renderer calls it: the eye at the origin.
+                    const std::int32_t nr[3] = {normal.x.raw, normal.y.raw, normal.z.raw};
+                    const std::int32_t pr[3] = {p.x.raw - eye.x.raw, p.y.raw - eye.y.raw, p.z.raw - eye.z.raw};
+                    return glint::detail::DirectionalPhong<8>(m, set, true)(nr, pr);
+                }
             }
-        } else {
-            fixed = illuminate(SurfacePoint<Dir>{p, normal}, eye, m, set);
-        }
+            return illuminate(SurfacePoint<Dir>{p, normal}, eye, m, set);
+        };
+        const Rgb<u1_15> fixed = evaluate();
         const auto exact = ref::illuminate(real3(p), real3(normal), real3(eye), rm, ia, rl);
         for (std::size_t c = 0; c < 3; ++c) {
             const double want = std::min(std::max(exact[c], 0.0), 1.0);

@@ -239,9 +239,11 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
         const detail::PreparedObject& o = ps.objects[i];
         max_vertices = std::max(max_vertices, o.positions.size());
         const bool per_vertex = !o.vertex_normals.empty();
+        const std::size_t normal_count = per_vertex ? o.vertex_normals.size() : o.corner_normals.size();
         h << "        {{" << n << "_data::positions_" << i << ", " << o.positions.size() << ", " << n << "_data::index_" << i << ", "
-          << o.index.size() / 3 << ", " << (per_vertex ? o.vertex_normals.size() : o.corner_normals.size()) << ", " << n << "_data::normals_" << i
-          << ", " << (per_vertex ? "nullptr" : n + "_data::normal_index_" + std::to_string(i)) << "},\n         {" << lit(o.material.ka) << ",\n          " << lit(o.material.kd) << ",\n          " << lit(o.material.ks)
+          << o.index.size() / 3 << ", " << normal_count << ", " << n << "_data::normals_" << i << ", "
+          << (per_vertex ? "nullptr" : n + "_data::normal_index_" + std::to_string(i)) << "},\n         {" << lit(o.material.ka)
+          << ",\n          " << lit(o.material.kd) << ",\n          " << lit(o.material.ks)
           << ",\n          "
           << (material_table[i].empty() ? "nullptr" : "&" + n + "_data::" + material_table[i]) << ", glint::SpecularModel::"
           << (o.material.model == SpecularModel::phong ? "phong" : "blinn_phong") << "},\n         " << shading_name(o.core_shading()) << ", "

@@ -108,7 +108,7 @@ def main():
         for count, k in sorted(classes.items(), key=lambda ck: -ck[0] * ck[1])[:a.classes]:
             print(f"{'':22}count {count:9,} x {k:4} instructions = {count * k:,}")
     if a.annotate:
-        objdump = a.nm.replace("nm", "objdump")
+        objdump = a.nm[:-2] + "objdump" if a.nm.endswith("nm") else "arm-none-eabi-objdump"  # the nm's sibling
         for start, size, name in symbols:
             if a.annotate not in name:
                 continue

@@ -130,7 +130,7 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 // without forming R. Colours: Ip·kd and
 // Ip·ks are formed once per object (exact, 26 fraction bits), and each channel is ambient + Σ Ip·kd·(N·L) +
 // Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at 1 (illuminate() rounds each
-// product; the results differ by rounding only, and this is the closer one). A normal shorter than 2^-16
+// product: the two differ by rounding only). A normal shorter than 2^-16
 // has no direction (the rounding residue of normals that cancel): the ambient term alone, as for the zero
 // normal.
 template <int MaxLights>

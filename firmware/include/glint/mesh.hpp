@@ -47,12 +47,12 @@ struct TriangleCross {
 };
 
 constexpr TriangleCross triangle_cross(const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) {
-    std::int64_t a[3] = {std::int64_t{p1.x.raw} - p0.x.raw, std::int64_t{p1.y.raw} - p0.y.raw, std::int64_t{p1.z.raw} - p0.z.raw};
-    std::int64_t b[3] = {std::int64_t{p2.x.raw} - p0.x.raw, std::int64_t{p2.y.raw} - p0.y.raw, std::int64_t{p2.z.raw} - p0.z.raw};
+    const std::int64_t edges[2][3] = {
+        {std::int64_t{p1.x.raw} - p0.x.raw, std::int64_t{p1.y.raw} - p0.y.raw, std::int64_t{p1.z.raw} - p0.z.raw},
+        {std::int64_t{p2.x.raw} - p0.x.raw, std::int64_t{p2.y.raw} - p0.y.raw, std::int64_t{p2.z.raw} - p0.z.raw}};
     TriangleCross c;
-    // Each edge brought below 2^30 (exact for the common edges, which are), so the products are 32 x 32-bit.
+    // Each edge brought below 2^30 (no shift at all for edges that are already), so the products are 32 x 32-bit.
     std::int32_t e[2][3];
-    const std::int64_t* edges[2] = {a, b};
     for (int i = 0; i < 2; ++i) {
         const int sh = excess_bits(edges[i][0], edges[i][1], edges[i][2], 30);
         for (int k = 0; k < 3; ++k) e[i][k] = static_cast<std::int32_t>(edges[i][k] >> sh);

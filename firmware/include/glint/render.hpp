@@ -401,12 +401,13 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         const int sp_bits = 30 - detail::bit_length(static_cast<std::uint32_t>(p_max));  // >= -1
                         const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
                         const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift});
-                        rasterize<0, false, false, F.depth_test>(sv, nullptr, window, depth,
-                                                                 [&planes, &model, frame = target.frame, band, at = Planes::Cursor{}](const Fragment& fr) mutable {
+                        auto shade = [&planes, &model, frame = target.frame, band, at = Planes::Cursor{}](const Fragment& fr) mutable {
                             planes.seek(at, fr.x, fr.y);
                             const std::int32_t n[3] = {at.value[0], at.value[1], at.value[2]}, p[3] = {at.value[3], at.value[4], at.value[5]};
                             Format::store(frame.at(fr.x, fr.y - band), model(n, p));
-                        });
+                        };
+                        // The box is measured already (and narrow, with an area): the 32-bit walk directly.
+                        detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, box, nullptr, window, depth, shade);
                         return;
                     }
                 }

@@ -85,11 +85,10 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     const std::uint32_t idx = (m_raw >> (F - 4)) - 16;
     W y = rsqrt_seed.v[idx];
     if constexpr (F >= 16) y <<= (F - 16); else y >>= (16 - F);
-    constexpr int steps = Steps;
     // Every factor fits 32 bits (y < 2^(F+1), y2 < 2^(F+1), m_raw < 2^(F+2), t < 3·2^F), so each product is a
     // 32 x 32 -> 64-bit one: a single UMULL on Cortex-M3 rather than a full 64-bit multiplication.
     auto mul = [](W a, W b) { return static_cast<W>(mul_wide(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b))); };
-    for (int i = 0; i < steps; ++i) {
+    for (int i = 0; i < Steps; ++i) {
         const W y2 = mul(y, y) >> F;
         const W my2 = mul(m_raw, y2) >> F;
         const W t = (W{3} << F) - my2;  // > 0: the seed is within 1 % of the root
