@@ -128,9 +128,9 @@ constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
 
 // Inside the view volume: on the inner side of all six planes (near, far, the guard band's four).
 constexpr bool in_view_volume(const Projection& p, const ClipPoint& c) {
-    for (int k = 0; k < 6; ++k)
-        if (detail::plane_distance(c, k, p.near.raw, p.far.raw) < 0) return false;
-    return true;
+    // plane_distance() >= 0 for all six, with the guard band's bound formed once (once per vertex).
+    const std::int64_t g = guard_band * c.w;
+    return c.d >= p.near.raw && c.d <= p.far.raw && c.x <= g && -c.x <= g && c.y <= g && -c.y <= g;
 }
 
 // Clips a triangle to the view volume; writes the polygon's vertices (at most 9) and returns their count
@@ -170,31 +170,47 @@ constexpr int clip_triangle(const Projection& p, const ClipVertex (&in)[3], Clip
     return n;
 }
 
+// The 16-bit depth of a point at view depth d (q16_16 units) inside the view volume.
+constexpr std::uint16_t screen_depth(const Projection& p, std::int64_t d) {
+    // Depth as the ratio num/den in [0, 1]; every factor is below 2^31 (d <= far after clipping), so the
+    // products are exact in 64 bits.
+    const std::int64_t near = p.near.raw, far = p.far.raw;
+    std::int64_t num = d - near, den = far - near;
+    if (p.perspective) {
+        if (near > 0 && d >= near && d <= far) {
+            // The common case, as 32 x 32-bit products (no 64-bit multiplication: a library call on ARMv6-M);
+            // then num <= den and den > 0.
+            num = static_cast<std::int64_t>(detail::mul_wide(static_cast<std::uint32_t>(num), static_cast<std::uint32_t>(far)));
+            den = static_cast<std::int64_t>(detail::mul_wide(static_cast<std::uint32_t>(den), static_cast<std::uint32_t>(d)));
+        } else {
+            num *= far;
+            den *= d;
+        }
+    }
+    if (num < 0) num = 0;
+    if (num > den) num = den;
+    if (den <= 0) return 0;
+    // round(65535 · num / den) in one 32-bit division: both brought below 2^16 (den to [2^15, 2^16), which
+    // moves the ratio by at most 2^-14: z within 4.5 of the exact value, tests/test_raster.cpp).
+    const int bits = detail::bit_length(static_cast<std::uint64_t>(den));
+    const int sh = bits > 16 ? bits - 16 : 0;
+    const auto n16 = static_cast<std::uint32_t>(num >> sh), d16 = static_cast<std::uint32_t>(den >> sh);
+    return static_cast<std::uint16_t>((n16 * 65535u + d16 / 2) / d16);
+}
+
 // Viewport mapping and depth of a vertex inside the view volume (depth 0 without a depth buffer).
 template <bool Depth = true>
 constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int width, int height) {
     ScreenVertex s;
     const std::int64_t hw = 8 * std::int64_t{width}, hh = 8 * std::int64_t{height};
     const std::int64_t w = c.w > 0 ? c.w : 1;
-    s.x = static_cast<std::int32_t>(hw + detail::round_div(hw * c.x, w));
-    s.y = static_cast<std::int32_t>(hh - detail::round_div(hh * c.y, w));
-    if constexpr (!Depth) return s;
-    // Depth as the ratio num/den in [0, 1]; every factor is below 2^31 (d <= far after clipping), so the
-    // products are exact in 64 bits.
-    std::int64_t num = c.d - p.near.raw, den = std::int64_t{p.far.raw} - p.near.raw;
-    if (p.perspective) {
-        num *= p.far.raw;
-        den *= c.d;
-    }
-    if (num < 0) num = 0;
-    if (num > den) num = den;
-    if (den <= 0) return s;
-    // round(65535 · num / den) in one 32-bit division: both brought below 2^16 (den to [2^15, 2^16), which
-    // moves the ratio by at most 2^-14: z within 4.5 of the exact value, tests/test_raster.cpp).
-    const int bits = detail::bit_length(static_cast<std::uint64_t>(den));
-    const int sh = bits > 16 ? bits - 16 : 0;
-    const auto n16 = static_cast<std::uint32_t>(num >> sh), d16 = static_cast<std::uint32_t>(den >> sh);
-    s.z = static_cast<std::uint16_t>((n16 * 65535u + d16 / 2) / d16);
+    // hw · x: a 32 x 32-bit product where x fits 32 bits (always, on screen).
+    auto scaled = [](std::int64_t h, std::int64_t x) {
+        return x == static_cast<std::int32_t>(x) ? detail::mul_wide(static_cast<std::int32_t>(h), static_cast<std::int32_t>(x)) : h * x;
+    };
+    s.x = static_cast<std::int32_t>(hw + detail::round_div(scaled(hw, c.x), w));
+    s.y = static_cast<std::int32_t>(hh - detail::round_div(scaled(hh, c.y), w));
+    if constexpr (Depth) s.z = screen_depth(p, c.d);
     return s;
 }
 

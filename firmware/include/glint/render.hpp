@@ -65,9 +65,10 @@ struct RenderTarget {
 // One entry per mesh vertex, supplied by the caller.
 struct VertexScratch {
     Vec3<q16_16> position;  // view space
-    ScreenVertex screen;    // snapped, when `inside`
+    ScreenVertex screen;    // snapped, when `inside`; its depth once `has_depth`
     std::int64_t w = 0;     // clip-space w
     bool inside = false;    // within the view volume: a triangle of three such vertices needs no clipping
+    bool has_depth = false; // screen.z is set: once per frame, when a triangle drawn first needs it
     Rgb<u1_15> colour;      // Gouraud with per-vertex normals: the model at the vertex, once per frame,
     bool lit = false;       // ... once `lit`
 };
@@ -168,8 +169,9 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         const ClipPoint c = clip_point(proj, s.position);
         s.w = c.w;
         s.lit = false;
+        s.has_depth = false;
         s.inside = in_view_volume(proj, c);
-        if (s.inside) s.screen = to_screen<F.depth_test>(proj, c, width, height);
+        if (s.inside) s.screen = to_screen<false>(proj, c, width, height);  // the depth later, for drawn triangles only
     }
     // Wholly above or below the rows being drawn (a band): nothing more to do with that triangle.
     const std::int32_t lo = 16 * row_begin - 8, hi = 16 * row_end + 8;
@@ -190,7 +192,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         if constexpr (with_bands) {
             if (read_bands && (bands[t].first > band_last || bands[t].last < band_first)) continue;
         }
-        const VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
+        VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
         if constexpr (with_bands) {
@@ -237,6 +239,14 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             if (need_face_normal) face = detail::normalize_raw<q2_30, false>(cross.x, cross.y, cross.z, 0).direction;
         }
         if (inside) {
+            if constexpr (F.depth_test) {
+                for (VertexScratch* s : v) {
+                    if (!s->has_depth) {
+                        s->screen.z = screen_depth(proj, -std::int64_t{s->position.z.raw});  // the view depth d = -z
+                        s->has_depth = true;
+                    }
+                }
+            }
             const ClipVertex* clip[3] = {&unclipped[0], &unclipped[1], &unclipped[2]};
             const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
             for (int k = 0; k < 3; ++k) unclipped[k].w = v[k]->w;
