@@ -124,7 +124,6 @@ struct Reciprocal {
 template <typename I>
 struct EdgeWalker {
     I q = 0, r = 0, d = 1, qs = 0, rs = 0;
-    bool carry = false;  // the last step was qs + 1
     constexpr void start(const ScreenVertex& top, const ScreenVertex& bottom, I y) {
         const I dx = I{bottom.x} - I{top.x}, dy = I{bottom.y} - I{top.y};
         d = 16 * dy;
@@ -135,18 +134,14 @@ struct EdgeWalker {
         qs = inc >= 0 ? inc / d : -ceil_div(-inc, d);  // floor
         rs = inc - qs * d;
     }
-    constexpr void next() {
-        const I t = rs - r;
-        carry = t > 0;
-        if (carry) {
-            q += qs + 1;
-            r = d - t;
-        } else {
-            q += qs;
-            r = -t;
+    constexpr void next() {  // N grows by qs·D + rs: r = q·D - N drops by rs, and below 0 the quotient steps once more
+        r -= rs;
+        q += qs;
+        if (r < 0) {
+            ++q;
+            r += d;
         }
-    }
-};
+    }};
 
 inline constexpr int step_bits = 14;
 inline constexpr std::uint32_t step_round = 1u << (step_bits - 1);  // in every stepped value: a raw unit is acc >> step_bits

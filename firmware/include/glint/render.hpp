@@ -62,16 +62,19 @@ struct RenderTarget {
     constexpr int full_height() const { return frame_height > 0 ? frame_height : frame.height; }
 };
 
-// One entry per mesh vertex, supplied by the caller.
+// One entry per mesh vertex, supplied by the caller: 32 bytes.
 struct VertexScratch {
-    Vec3<q16_16> position;  // view space
-    ScreenVertex screen;    // snapped, when `inside`; its depth once `has_depth`
-    std::int64_t w = 0;     // clip-space w
-    bool inside = false;    // within the view volume: a triangle of three such vertices needs no clipping
-    bool has_depth = false; // screen.z is set: once per frame, when a triangle drawn first needs it
-    Rgb<u1_15> colour;      // Gouraud with per-vertex normals: the model at the vertex, once per frame,
-    bool lit = false;       // ... once `lit`
+    enum Flag : std::uint8_t {
+        inside = 1,     // within the view volume: a triangle of three such vertices needs no clipping
+        has_depth = 2,  // screen.z is set: once per frame, when a triangle drawn first needs it
+        lit = 4,        // colour is set (likewise)
+    };
+    Vec3<q16_16> position;    // view space (clip-space w follows from it: -z with perspective)
+    ScreenVertex screen;      // snapped, when inside; its depth once has_depth
+    Rgb<u1_15> colour;        // Gouraud with per-vertex normals: the model at the vertex
+    std::uint8_t flags = 0;   // Flag bits
 };
+static_assert(sizeof(VertexScratch) == 32, "VertexScratch: 32 bytes, so that an index scales by one shift");
 
 // Drawing in bands: for each triangle, the groups of 16 rows its pixels can reach (row / 16, at most 255),
 // noted while the first band of a frame is drawn (the call that computes the vertices) and read by the later
@@ -167,11 +170,9 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         VertexScratch& s = scratch[i];
         s.position = apply(model_view, mesh.positions[i]);
         const ClipPoint c = clip_point(proj, s.position);
-        s.w = c.w;
-        s.lit = false;
-        s.has_depth = false;
-        s.inside = in_view_volume(proj, c);
-        if (s.inside) s.screen = to_screen<false>(proj, c, width, height);  // the depth later, for drawn triangles only
+        const bool inside = in_view_volume(proj, c);
+        s.flags = inside ? VertexScratch::inside : 0;  // neither lit nor with its depth yet
+        if (inside) s.screen = to_screen<false>(proj, c, width, height);  // the depth later, for drawn triangles only
     }
     // Wholly above or below the rows being drawn (a band): nothing more to do with that triangle.
     const std::int32_t lo = 16 * row_begin - 8, hi = 16 * row_end + 8;
@@ -194,7 +195,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         }
         VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
-        const bool inside = v[0]->inside && v[1]->inside && v[2]->inside;  // the common case: no clipping
+        const bool inside = (v[0]->flags & v[1]->flags & v[2]->flags & VertexScratch::inside) != 0;  // the common case: no clipping
         if constexpr (with_bands) {
             if (note_bands) {
                 // The rows its pixel centres can reach, a row wider on each side (outside_rows keeps no more); a
@@ -218,9 +219,10 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             const std::int32_t ux = b.x - a.x, uy = b.y - a.y, wx = c.x - a.x, wy = c.y - a.y;  // |.| < 2^21
             // On screen every difference is within (-2^15, 2^15), and the products fit 32 bits: tested at once,
             // as each difference plus 2^15 below 2^16 (unsigned, so negative ones fail too).
+            // (Where a 32 x 32 -> 64-bit product is one instruction, the test would cost more than it saves.)
             constexpr std::uint32_t lim = 1u << 15;
             auto off = [](std::int32_t d) { return static_cast<std::uint32_t>(d) + lim; };
-            const bool small = (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
+            const bool small = !detail::has_long_multiply && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
             const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
         }
@@ -241,15 +243,15 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         if (inside) {
             if constexpr (F.depth_test) {
                 for (VertexScratch* s : v) {
-                    if (!s->has_depth) {
+                    if ((s->flags & VertexScratch::has_depth) == 0) {
                         s->screen.z = screen_depth(proj, -std::int64_t{s->position.z.raw});  // the view depth d = -z
-                        s->has_depth = true;
+                        s->flags |= VertexScratch::has_depth;
                     }
                 }
             }
             const ClipVertex* clip[3] = {&unclipped[0], &unclipped[1], &unclipped[2]};
             const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
-            for (int k = 0; k < 3; ++k) unclipped[k].w = v[k]->w;
+            for (int k = 0; k < 3; ++k) unclipped[k].w = proj.perspective ? -std::int64_t{v[k]->position.z.raw} : std::int64_t{1} << 16;  // as clip_point
             fn(t, face, clip, sv);
             continue;
         }
@@ -351,9 +353,9 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     for (std::uint32_t k = 0; k < 3; ++k) {
                         const std::uint32_t i = mesh.index[3 * t + k];
                         VertexScratch& vs = scratch[i];
-                        if (!vs.lit) {
+                        if ((vs.flags & VertexScratch::lit) == 0) {
                             vs.colour = illuminate<F>(SurfacePoint<q2_30>{vs.position, apply(obj.normal_matrix, mesh.normals[i])}, eye, mat, lights);
-                            vs.lit = true;
+                            vs.flags |= VertexScratch::lit;
                         }
                         corner[k].colour = vs.colour;
                     }

@@ -27,6 +27,14 @@ template <typename T> using wide_t = typename wide<T>::type;
 // is formed from 16-bit halves, four MULS and a few additions (about 28 instructions; not in -Os builds,
 // where the call is smaller). Operands must be
 // 32-bit (or narrower) values: callers cast what they know fits.
+// Whether a 32 x 32 -> 64-bit product is an instruction (not on ARMv6-M, where it is a library call or
+// four 16-bit products).
+#if defined(__ARM_ARCH_6M__)
+inline constexpr bool has_long_multiply = false;
+#else
+inline constexpr bool has_long_multiply = true;
+#endif
+
 template <typename A, typename B>
 struct MulWide {
     static_assert(std::is_integral_v<A> && std::is_integral_v<B> && sizeof(A) <= 4 && sizeof(B) <= 4, "mul_wide: 32-bit operands");
