@@ -308,8 +308,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
     const std::int64_t ox = box.minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
-    ScreenVertex r[3];
-    for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy), v[k].z};
+    auto relative = [&](const ScreenVertex& p) {
+        return ScreenVertex{static_cast<std::int32_t>(p.x - 16 * ox), static_cast<std::int32_t>(p.y - 16 * oy), p.z};
+    };
+    const ScreenVertex r[3] = {relative(v[0]), relative(v[1]), relative(v[2])};  // (built, not zeroed and then filled)
     const ScreenVertex &top = r[i0], &mid = r[i1], &bot = r[i2];
     const I ox_i = static_cast<I>(ox);
 
@@ -336,8 +338,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     Reciprocal inv_area;
     if constexpr (N > 0 || Weights) inv_area = Reciprocal(static_cast<std::uint64_t>(area));
     constexpr std::int64_t steep = std::int64_t{1} << 29;  // see below
-    std::int32_t d1[M] = {}, d2[M] = {};  // (initialised: GCC cannot see that the loop below fills them)
-    std::uint32_t base[M] = {}, sx[M] = {}, sy[M] = {};
+    // Filled by the loop below for k < N, the only ones read (not zeroed first: on ARMv6-M each array would
+    // cost a call to memset per triangle).
+    std::int32_t d1[M], d2[M];
+    std::uint32_t base[M], sx[M], sy[M];
     // The wide walk (guard-band triangles, rare) takes the exact values at every span's start: its spans lie
     // far from the box's corner, where the reciprocal's relative error would show.
     bool exact_spans = !std::is_same_v<I, std::int32_t>;
