@@ -210,8 +210,6 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             }
         }
         if (inside) {
-            // Outside the band first: drawn in bands, most triangles are.
-            if (outside_rows(v[0]->screen.y, v[1]->screen.y, v[2]->screen.y)) continue;
             // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
             // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
             // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
@@ -225,6 +223,7 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             const bool small = !detail::has_long_multiply && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
             const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
+            if (outside_rows(a.y, b.y, c.y)) continue;  // wholly above or below the rows drawn (a band)
         }
         Vec3<q2_30> face{};
         if (!inside || need_face_normal) {
