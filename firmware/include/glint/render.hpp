@@ -26,6 +26,7 @@
 #include <type_traits>
 
 #include "glint/color.hpp"
+#include "glint/detail/span_armv6m.hpp"
 #include "glint/features.hpp"
 #include "glint/fixed.hpp"
 #include "glint/geometry.hpp"
@@ -117,6 +118,54 @@ struct ColourSteps {
 };
 template <typename Format>
 using Stepping = std::conditional_t<requires { Format::stepped_channels; }, Format, ColourSteps<Format>>;
+
+// Gouraud's spans: the stepped colours stored in the pixel format (Stepping), behind the depth test.
+template <typename Format, bool Depth>
+struct GouraudSpans {
+    using Steps = Stepping<Format>;
+    static constexpr std::size_t C = static_cast<std::size_t>(Steps::stepped_channels), D = Depth ? 1 : 0, M = C + D;
+    FrameView<Format> frame;
+    int band;
+    template <bool Test>
+    void span(int row, int c0, int c1, std::uint16_t* z, const std::uint32_t (&start)[M], const std::uint32_t (&step)[M]) const {
+        std::uint8_t* p = frame.at(c0, row - band);
+#if defined(GLINT_SPAN_ARMV6M)
+        constexpr bool rgb565 = std::is_same_v<Format, Rgb565> || std::is_same_v<Format, Rgb565Be>;
+        if constexpr (Test && Depth && rgb565) {
+            if ((reinterpret_cast<std::uintptr_t>(p) & 1u) == 0 && c1 > c0) {  // aligned: halfword stores
+                detail::gouraud_span_rgb565_armv6m<std::is_same_v<Format, Rgb565Be>>(z, p, c1 - c0, start, step);
+                return;
+            }
+        }
+#endif
+        std::uint32_t a[M], st[M];
+#pragma GCC unroll 4
+        for (std::size_t k = 0; k < M; ++k) {
+            a[k] = start[k];
+            st[k] = step[k];
+        }
+        for (int n = c1 - c0; n > 0; --n) {
+            const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
+            if (!Test || z16 < *z) {
+                if (Test) *z = z16;
+                std::uint32_t c[C];
+#pragma GCC unroll 4
+                for (std::size_t k = 0; k < C; ++k) c[k] = a[D + k];
+                Steps::store_stepped(p, c);
+            }
+            if (Test) ++z;
+            p += Format::bytes;
+#pragma GCC unroll 4
+            for (std::size_t k = 0; k < M; ++k) a[k] += st[k];
+        }
+    }
+    // (The walk calls span(); a fragment would be the same pixel.)
+    constexpr void operator()(const BasicFragment<static_cast<int>(C)>& fr) const {
+        std::uint32_t c[C];
+        for (std::size_t k = 0; k < C; ++k) c[k] = fr.value[k];
+        Steps::store_stepped(frame.at(fr.x, fr.y - band), c);
+    }
+};
 
 template <typename T>
 constexpr T blend_fixed(const q2_30 (&w)[3], T a, T b, T c) {
@@ -384,9 +433,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
 #pragma GCC unroll 3
                     for (int ch = 0; ch < C; ++ch) values[static_cast<std::size_t>(ch)][k] = static_cast<std::int32_t>(Steps::stepped_value(ch, ck));
                 }
-                rasterize<C, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, [frame = target.frame, band](const BasicFragment<C>& fr) {
-                    Steps::store_stepped(frame.at(fr.x, fr.y - band), fr.value);
-                });
+                rasterize<C, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, detail::GouraudSpans<Format, F.depth_test>{target.frame, band});
                 return;
             }
             if constexpr (F.phong && F.phong_directional) {
