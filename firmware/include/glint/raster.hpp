@@ -336,10 +336,15 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     };
     const std::int64_t n1_dx = sign * 16 * dy20, n2_dx = -sign * 16 * dy10, n1_dy = -sign * 16 * dx20, n2_dy = sign * 16 * dx10;
     // Depth (when compiled in) and the stepped attributes as planes over the screen: the value at vertex 0,
-    // the differences, and the change per pixel to the right (sx) and per row down (sy), rounded once per
-    // triangle, with 14 fraction bits below the raw unit (and half a unit added: a raw unit is acc >> 14).
-    // Without any (flat shading without a depth buffer), no reciprocal either.
+    // and the change per pixel to the right (sx) and per row down (sy), rounded once per triangle, with 14
+    // fraction bits below the raw unit (and half a unit added: a raw unit is acc >> 14). The narrow walk keeps
+    // each plane exactly in 64 bits too, with 30 fraction bits per sub-pixel (plane_bits), which gives the
+    // values where the walk takes them exactly for two products each; the wide walk (guard-band triangles,
+    // rare, whose gradients could overflow that) takes them from the differences d1, d2 with one rounding.
+    // Without any plane (flat shading without a depth buffer), no reciprocal either.
     constexpr std::size_t N = plane_count<Stepped, Depth>, D = Depth ? 1 : 0, M = plane_array<Stepped, Depth>;
+    constexpr bool planes64 = std::is_same_v<I, std::int32_t>;
+    constexpr int plane_bits = 30;
     Reciprocal inv_area;
     if constexpr (N > 0 || Weights) inv_area = Reciprocal(static_cast<std::uint64_t>(area));
     constexpr std::int64_t steep = std::int64_t{1} << 29;  // see below
@@ -347,36 +352,55 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // cost a call to memset per triangle).
     std::int32_t d1[M], d2[M];
     std::uint32_t base[M], sx[M], sy[M];
-    // The wide walk (guard-band triangles, rare) takes the exact values at every span's start: its spans lie
-    // far from the box's corner, where the reciprocal's relative error would show.
-    bool exact_spans = !std::is_same_v<I, std::int32_t>;
+    std::uint64_t p0[M], pgx[M], pgy[M];  // planes64: at vertex 0 (rounding bias included), per sub-pixel in x and y
+    // The wide walk takes the exact values at every span's start: its spans lie far from the box's corner,
+    // where the reciprocal's relative error would show.
+    bool exact_spans = !planes64;
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k < D ? v[0].z : values[k - D][0];
         d1[k] = (k < D ? v[1].z : values[k - D][1]) - a0;
         d2[k] = (k < D ? v[2].z : values[k - D][2]) - a0;
-        base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
-        // |n_dx|, |n_dy| < 2^25: 32-bit operands.
-        auto grad = [&](std::int64_t n1_d, std::int64_t n2_d) {
-            return inv_area.scale(mul_wide(d1[k], static_cast<std::int32_t>(n1_d)) + mul_wide(d2[k], static_cast<std::int32_t>(n2_d)), step_bits);
-        };
-        const std::int64_t gx = grad(n1_dx, n2_dx), gy = grad(n1_dy, n2_dy);
+        std::int64_t gx, gy;
+        if constexpr (planes64) {
+            // Per sub-pixel, 2^-30 raw units: |d| < 2^17 and |dx|, |dy| < 2^14, so the numerators are below
+            // 2^32 and the gradients below 2^62 (the reciprocal's range) even for a triangle of area 1.
+            const std::int64_t gxs = inv_area.scale(sign * (mul_wide(d1[k], static_cast<std::int32_t>(dy20)) - mul_wide(d2[k], static_cast<std::int32_t>(dy10))), plane_bits);
+            const std::int64_t gys = inv_area.scale(sign * (mul_wide(d2[k], static_cast<std::int32_t>(dx10)) - mul_wide(d1[k], static_cast<std::int32_t>(dx20))), plane_bits);
+            p0[k] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(a0)) << plane_bits) + (std::uint64_t{1} << (plane_bits - step_bits - 1));
+            pgx[k] = static_cast<std::uint64_t>(gxs);
+            pgy[k] = static_cast<std::uint64_t>(gys);
+            // Per pixel (16 sub-pixels), 2^-14 raw units.
+            gx = round_shift(gxs, plane_bits - step_bits - 4);
+            gy = round_shift(gys, plane_bits - step_bits - 4);
+        } else {
+            base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
+            // |n_dx|, |n_dy| < 2^25: 32-bit operands.
+            auto grad = [&](std::int64_t n1_d, std::int64_t n2_d) {
+                return inv_area.scale(mul_wide(d1[k], static_cast<std::int32_t>(n1_d)) + mul_wide(d2[k], static_cast<std::int32_t>(n2_d)), step_bits);
+            };
+            gx = grad(n1_dx, n2_dx);
+            gy = grad(n1_dy, n2_dy);
+        }
         sx[k] = static_cast<std::uint32_t>(gx);  // modulo 2^32: the accumulators wrap, the values they reach do not
         sy[k] = static_cast<std::uint32_t>(gy);
         exact_spans = exact_spans || gx >= steep || -gx >= steep || gy >= steep || -gy >= steep;
     }
-    // The exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A, one rounding.
-    // At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is harmless,
-    // since the accumulators wrap and the values reached inside the triangle are in range.
+    // The exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A, as the 64-bit
+    // plane (modulo 2^64: its terms may exceed the values they sum to) rounded to 2^-14 raw, or with one
+    // rounding. At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is
+    // harmless, since the accumulators wrap and the values reached inside the triangle are in range.
     auto exact = [&](std::uint32_t (&acc)[M], std::int64_t px, std::int64_t py) {
-        const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
-        auto weighted = [&](std::size_t k) -> std::int64_t {
-            if constexpr (std::is_same_v<I, std::int32_t>)  // the narrow walk: n1, n2 fit 32 bits
-                return mul_wide(d1[k], static_cast<std::int32_t>(n1)) + mul_wide(d2[k], static_cast<std::int32_t>(n2));
-            return d1[k] * n1 + d2[k] * n2;
-        };
+        if constexpr (planes64) {
+            const auto ux = static_cast<std::uint64_t>(px - r[0].x), uy = static_cast<std::uint64_t>(py - r[0].y);
 #pragma GCC unroll 8
-        for (std::size_t k = 0; k < N; ++k) acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(weighted(k), step_bits));
+            for (std::size_t k = 0; k < N; ++k)
+                acc[k] = static_cast<std::uint32_t>((p0[k] + pgx[k] * ux + pgy[k] * uy) >> (plane_bits - step_bits)) + step_round;
+        } else {
+            const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
+#pragma GCC unroll 8
+            for (std::size_t k = 0; k < N; ++k) acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(d1[k] * n1 + d2[k] * n2, step_bits));
+        }
     };
 
     // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it. The
