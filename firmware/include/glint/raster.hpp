@@ -359,14 +359,13 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k < D ? v[0].z : values[k - D][0];
-        d1[k] = (k < D ? v[1].z : values[k - D][1]) - a0;
-        d2[k] = (k < D ? v[2].z : values[k - D][2]) - a0;
+        const std::int32_t e1 = (k < D ? v[1].z : values[k - D][1]) - a0, e2 = (k < D ? v[2].z : values[k - D][2]) - a0;
         std::int64_t gx, gy;
         if constexpr (planes64) {
             // Per sub-pixel, 2^-30 raw units: |d| < 2^17 and |dx|, |dy| < 2^14, so the numerators are below
             // 2^32 and the gradients below 2^62 (the reciprocal's range) even for a triangle of area 1.
-            const std::int64_t gxs = inv_area.scale(sign * (mul_wide(d1[k], static_cast<std::int32_t>(dy20)) - mul_wide(d2[k], static_cast<std::int32_t>(dy10))), plane_bits);
-            const std::int64_t gys = inv_area.scale(sign * (mul_wide(d2[k], static_cast<std::int32_t>(dx10)) - mul_wide(d1[k], static_cast<std::int32_t>(dx20))), plane_bits);
+            const std::int64_t gxs = inv_area.scale(sign * (mul_wide(e1, static_cast<std::int32_t>(dy20)) - mul_wide(e2, static_cast<std::int32_t>(dy10))), plane_bits);
+            const std::int64_t gys = inv_area.scale(sign * (mul_wide(e2, static_cast<std::int32_t>(dx10)) - mul_wide(e1, static_cast<std::int32_t>(dx20))), plane_bits);
             p0[k] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(a0)) << plane_bits) + (std::uint64_t{1} << (plane_bits - step_bits - 1));
             pgx[k] = static_cast<std::uint64_t>(gxs);
             pgy[k] = static_cast<std::uint64_t>(gys);
@@ -374,6 +373,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             gx = round_shift(gxs, plane_bits - step_bits - 4);
             gy = round_shift(gys, plane_bits - step_bits - 4);
         } else {
+            d1[k] = e1;
+            d2[k] = e2;
             base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
             // |n_dx|, |n_dy| < 2^25: 32-bit operands.
             auto grad = [&](std::int64_t n1_d, std::int64_t n2_d) {
