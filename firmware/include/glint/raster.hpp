@@ -437,29 +437,43 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 
     const bool test_depth = Depth && depth != nullptr;
     // The rows go in chunks that end at the next multiple of anchor_rows: first the edges are walked for
-    // the chunk's rows (their spans noted), then the spans are drawn. Each half keeps its own state in
-    // registers, which one loop doing both could not.
+    // the chunk's rows (their spans noted), one edge after the other, then the spans are drawn. Each part
+    // keeps its own state in registers, which one loop doing all could not.
     for (;;) {
         I spans[anchor_rows][2];
         const int chunk_row = row;
         const I chunk_y = y;
-        int n = 0;
-        for (;;) {
-            I c0 = lw.q + ox_i, c1 = rw.q + ox_i;  // |x| < 2^20: fits I
-            spans[n][0] = c0 < 0 ? 0 : c0;
-            spans[n][1] = c1 > win.width ? static_cast<I>(win.width) : c1;
-            ++n;
-            if (++row >= row_end) break;
-            y += 16;
-            lw.next();
-            rw.next();
-            if (upper && y >= mid.y) {
-                upper = false;
-                if (long_left) rw.start(mid, bot, y);
-                else lw.start(mid, bot, y);
+        const int chunk_end = (row | (anchor_rows - 1)) + 1;  // rows >= 0: the next multiple of anchor_rows
+        const int n = (chunk_end < row_end ? chunk_end : row_end) - row;
+        // One edge's columns for the chunk's rows, clamped to the window: the walker left at the next chunk's
+        // first row. The short edge changes to mid -> bottom on the first row at or below the middle vertex
+        // (only where there is such a row to draw: then bottom lies below it).
+        bool switched = false;
+        auto walk = [&](EdgeWalker<I>& e, bool is_short, int side) __attribute__((always_inline)) {
+            I* out = &spans[0][side];
+            const I lim = side == 0 ? 0 : static_cast<I>(win.width);
+            auto emit = [&](int i) {
+                const I c = e.q + ox_i;  // |x| < 2^20: fits I
+                out[2 * i] = side == 0 ? (c < lim ? lim : c) : (c > lim ? lim : c);
+                e.next();
+            };
+            int i = 0;
+            if (is_short && upper) {
+                const I before = (mid.y - chunk_y + 15) >> 4;  // rows of the chunk above the middle vertex (chunk_y < mid.y)
+                const int m = before < n ? static_cast<int>(before) : n;
+                for (; i < m; ++i) emit(i);
+                if (chunk_row + m < row_end && chunk_y + 16 * m >= mid.y) {
+                    e.start(mid, bot, static_cast<I>(chunk_y + 16 * m));
+                    switched = true;
+                }
             }
-            if ((row & (anchor_rows - 1)) == 0) break;  // rows >= 0: a multiple of anchor_rows (a power of two)
-        }
+            for (; i < n; ++i) emit(i);
+        };
+        walk(lw, !long_left, 0);
+        walk(rw, long_left, 1);
+        if (switched) upper = false;
+        row += n;
+        y = static_cast<I>(y + 16 * n);
         // The spans' starting values, all at once: a loop with little else live.
         std::uint32_t start[anchor_rows][M];
         if constexpr (N == 0) {
