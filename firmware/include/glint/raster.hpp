@@ -45,6 +45,16 @@
 #include "glint/detail/integer.hpp"
 #include "glint/fixed.hpp"
 
+// Inlined where speed is asked for (and its constant arguments folded); at -Os left to the compiler, or
+// (GLINT_SPEED_INLINE_OR_CALL) kept a function of its own, called from several places.
+#if defined(__OPTIMIZE_SIZE__)
+#define GLINT_SPEED_INLINE
+#define GLINT_SPEED_INLINE_OR_CALL __attribute__((noinline))
+#else
+#define GLINT_SPEED_INLINE __attribute__((always_inline))
+#define GLINT_SPEED_INLINE_OR_CALL __attribute__((always_inline))
+#endif
+
 namespace glint {
 
 struct ScreenVertex {
@@ -118,18 +128,26 @@ struct Reciprocal {
     }
 };
 
+// A sub-pixel point of the walk.
+struct EdgePoint {
+    std::int32_t x, y;
+};
+
 // The first pixel column whose centre is at or right of an edge, ceil(N(y) / D), on successive scanlines, exact,
 // without a division per row: N(y) = (x_top - 8)·dy + (y - y_top)·dx and D = 16·dy grow by 16·dx = qs·D + rs per
 // row, so the quotient steps by qs or qs + 1 (`carry`) and the remainder r = q·D - N stays in [0, D).
 template <typename I>
 struct EdgeWalker {
     I q = 0, r = 0, d = 1, qs = 0, rs = 0;
-    constexpr void start(const ScreenVertex& top, const ScreenVertex& bottom, I y) {
+    // q is offset by ox (the walk's coordinates are relative to a box; its columns are not).
+    template <typename Point>  // ScreenVertex or EdgePoint
+    constexpr void start(const Point& top, const Point& bottom, I y, I ox = 0) {
         const I dx = I{bottom.x} - I{top.x}, dy = I{bottom.y} - I{top.y};
         d = 16 * dy;
         const I n = (I{top.x} - 8) * dy + (y - I{top.y}) * dx;
         q = ceil_div(n, d);
         r = q * d - n;
+        q += ox;
         const I inc = 16 * dx;
         qs = inc >= 0 ? inc / d : -ceil_div(-inc, d);  // floor
         rs = inc - qs * d;
@@ -142,6 +160,26 @@ struct EdgeWalker {
             r += d;
         }
     }};
+
+// Spans are clamped to the window's columns as the edges are walked when optimising for size; else
+// afterwards, only for a triangle whose box reaches past the window's sides (few do).
+#if defined(__OPTIMIZE_SIZE__)
+inline constexpr bool clamp_while_walking = true;
+#else
+inline constexpr bool clamp_while_walking = false;
+#endif
+
+// Columns where an edge crosses rows [from, to) of a chunk, as out[2i] (out: the spans' left or right column;
+// clamped to [0, width] when clamp_while_walking, which leaves an empty span empty), the walker stepped past
+// each row. One edge at a time: its state stays in registers.
+template <typename I>
+GLINT_SPEED_INLINE_OR_CALL constexpr void walk_edge(EdgeWalker<I>& e, I* out, int from, int to, I width) {
+    for (int i = from; i < to; ++i) {
+        const I c = e.q;
+        out[2 * i] = clamp_while_walking ? (c < 0 ? 0 : (c > width ? width : c)) : c;
+        e.next();
+    }
+}
 
 inline constexpr int step_bits = 14;
 inline constexpr std::uint32_t step_round = 1u << (step_bits - 1);  // in every stepped value: a raw unit is acc >> step_bits
@@ -313,11 +351,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
     const std::int64_t ox = box.minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
-    auto relative = [&](const ScreenVertex& p) {
-        return ScreenVertex{static_cast<std::int32_t>(p.x - 16 * ox), static_cast<std::int32_t>(p.y - 16 * oy), p.z};
-    };
-    const ScreenVertex r[3] = {relative(v[0]), relative(v[1]), relative(v[2])};  // (built, not zeroed and then filled)
-    const ScreenVertex &top = r[i0], &mid = r[i1], &bot = r[i2];
+    // (Points, not ScreenVertex: no default member initialisers, so not zeroed before the loop fills them.)
+    EdgePoint r[3];
+    for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy)};
+    const EdgePoint &top = r[i0], &mid = r[i1], &bot = r[i2];
     const I ox_i = static_cast<I>(ox);
 
     const std::int64_t dx20 = std::int64_t{r[2].x} - r[0].x, dy20 = std::int64_t{r[2].y} - r[0].y;
@@ -410,13 +447,13 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     EdgeWalker<I> lw, rw;
     I y = static_cast<I>(16 * (row - oy) + 8);
     bool upper = y < mid.y;  // the short edge in use: top -> mid, then mid -> bottom
-    const ScreenVertex &short_top = upper ? top : mid, &short_bottom = upper ? mid : bot;
+    const EdgePoint &short_top = upper ? top : mid, &short_bottom = upper ? mid : bot;
     if (long_left) {
-        lw.start(top, bot, y);
-        rw.start(short_top, short_bottom, y);
+        lw.start(top, bot, y, ox_i);
+        rw.start(short_top, short_bottom, y, ox_i);
     } else {
-        lw.start(short_top, short_bottom, y);
-        rw.start(top, bot, y);
+        lw.start(short_top, short_bottom, y, ox_i);
+        rw.start(top, bot, y, ox_i);
     }
 
     // The values along a column o: the window's column 0 where the box starts left of it (clamped to the
@@ -436,6 +473,9 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     const std::uint32_t o_col = static_cast<std::uint32_t>(o_rel);
 
     const bool test_depth = Depth && depth != nullptr;
+    // Edges cross the rows within the box: only a box reaching past the window's sides needs its spans
+    // clamped to it.
+    const bool clamp_columns = box.minx < 0 || box.maxx > 16 * std::int64_t{win.width};
     // The rows go in chunks that end at the next multiple of anchor_rows: first the edges are walked for
     // the chunk's rows (their spans noted), one edge after the other, then the spans are drawn. Each part
     // keeps its own state in registers, which one loop doing all could not.
@@ -445,33 +485,34 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         const I chunk_y = y;
         const int chunk_end = (row | (anchor_rows - 1)) + 1;  // rows >= 0: the next multiple of anchor_rows
         const int n = (chunk_end < row_end ? chunk_end : row_end) - row;
-        // One edge's columns for the chunk's rows, clamped to the window: the walker left at the next chunk's
-        // first row. The short edge changes to mid -> bottom on the first row at or below the middle vertex
-        // (only where there is such a row to draw: then bottom lies below it).
-        bool switched = false;
-        auto walk = [&](EdgeWalker<I>& e, bool is_short, int side) __attribute__((always_inline)) {
-            I* out = &spans[0][side];
-            const I lim = side == 0 ? 0 : static_cast<I>(win.width);
-            auto emit = [&](int i) {
-                const I c = e.q + ox_i;  // |x| < 2^20: fits I
-                out[2 * i] = side == 0 ? (c < lim ? lim : c) : (c > lim ? lim : c);
-                e.next();
-            };
-            int i = 0;
-            if (is_short && upper) {
-                const I before = (mid.y - chunk_y + 15) >> 4;  // rows of the chunk above the middle vertex (chunk_y < mid.y)
-                const int m = before < n ? static_cast<int>(before) : n;
-                for (; i < m; ++i) emit(i);
-                if (chunk_row + m < row_end && chunk_y + 16 * m >= mid.y) {
-                    e.start(mid, bot, static_cast<I>(chunk_y + 16 * m));
-                    switched = true;
-                }
+        // The short edge changes to mid -> bottom on the first row at or below the middle vertex (only where
+        // there is such a row to draw: then bottom lies below it): its first m rows are before that.
+        int m = n;
+        bool change = false;
+        I y_change = 0;
+        if (upper) {
+            const I before = (mid.y - chunk_y + 15) >> 4;  // chunk_y < mid.y
+            m = before < n ? static_cast<int>(before) : n;
+            y_change = static_cast<I>(chunk_y + 16 * m);
+            change = before <= n && chunk_row + m < row_end;  // (then y_change >= mid.y)
+        }
+        EdgeWalker<I>&long_edge = long_left ? lw : rw, &short_edge = long_left ? rw : lw;
+        I* const long_out = &spans[0][long_left ? 0 : 1];
+        I* const short_out = &spans[0][long_left ? 1 : 0];
+        const I width = static_cast<I>(win.width);
+        walk_edge(long_edge, long_out, 0, n, width);
+        walk_edge(short_edge, short_out, 0, m, width);
+        if (change) {
+            short_edge.start(mid, bot, y_change, ox_i);
+            upper = false;
+        }
+        walk_edge(short_edge, short_out, m, n, width);
+        if (!clamp_while_walking && clamp_columns) {
+            for (int i = 0; i < n; ++i) {
+                if (spans[i][0] < 0) spans[i][0] = 0;
+                if (spans[i][1] > width) spans[i][1] = width;
             }
-            for (; i < n; ++i) emit(i);
-        };
-        walk(lw, !long_left, 0);
-        walk(rw, long_left, 1);
-        if (switched) upper = false;
+        }
         row += n;
         y = static_cast<I>(y + 16 * n);
         // The spans' starting values, all at once: a loop with little else live.

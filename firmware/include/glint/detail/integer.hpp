@@ -34,6 +34,13 @@ inline constexpr bool has_long_multiply = false;
 #else
 inline constexpr bool has_long_multiply = true;
 #endif
+// Whether mul_wide() forms its product from 16-bit halves inline (ARMv6-M, unless optimising for size: then
+// the library call is smaller), much faster than a 64 x 64-bit product.
+#if defined(__ARM_ARCH_6M__) && !defined(__OPTIMIZE_SIZE__)
+inline constexpr bool mul_wide_by_halves = true;
+#else
+inline constexpr bool mul_wide_by_halves = false;
+#endif
 
 template <typename A, typename B>
 struct MulWide {
@@ -68,9 +75,9 @@ template <typename A, typename B>
 constexpr auto mul_wide(A a, B b) {
     using W = typename MulWide<A, B>::W;
     using N = typename MulWide<A, B>::N;
-#if defined(__ARM_ARCH_6M__) && !defined(__OPTIMIZE_SIZE__)  // -Os: the library call is smaller
-    if (!std::is_constant_evaluated()) return mul_wide_halves(a, b);
-#endif
+    if constexpr (mul_wide_by_halves) {
+        if (!std::is_constant_evaluated()) return mul_wide_halves(a, b);
+    }
     return static_cast<W>(W{static_cast<N>(a)} * W{static_cast<N>(b)});
 }
 
