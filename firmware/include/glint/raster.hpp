@@ -18,8 +18,9 @@
 //     stepped down a column from row to row and then along the scanline, one 32-bit addition per attribute
 //     per pixel. Stepped values carry 14 fraction bits below their raw unit and half a unit added (attributes
 //     within 0 .. 2^16 raw units: depth, colours in the pixel format's levels); the walk takes the exact values
-//     again every 16 rows. The steps are rounded once per triangle and a value stays within 0.15 raw units of
-//     the exact one, so rounded to its raw unit it stays within its vertices' range (no clamping per pixel).
+//     again every 16 rows (in the 32-bit walk from each plane kept in 64 bits, 30 fraction bits per
+//     sub-pixel). The steps are rounded once per triangle and a value stays within 0.15 raw units of the
+//     exact one, so rounded to its raw unit it stays within its vertices' range (no clamping per pixel).
 //     Accumulators are unsigned, so the steps wrap without undefined behaviour.
 //   - Weights (for attributes that are not stepped): λ1 = n1/A, λ2 = n2/A in q2_30, where n1, n2 are twice the
 //     sub-triangles' areas (exact integers, stepped per pixel) and A twice the triangle's; one reciprocal per
@@ -33,9 +34,9 @@
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
 //   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps; none when nothing is
 //     interpolated, as for flat shading without a depth buffer, which steps no plane at all), up to six 32-bit
-//     divisions (the edges) and two scalings per attribute (its steps); per row two edge steps and one
-//     multiply-add per attribute, every 16th row the exact values; per pixel the depth test and one addition
-//     per stepped attribute.
+//     divisions (the edges) and two scalings per attribute (its steps); per row two edge steps (one edge
+//     after the other, for up to 16 rows) and one multiply-add per attribute, every 16th row the exact values
+//     (two 64-bit products per attribute); per pixel the depth test and one addition per stepped attribute.
 #pragma once
 
 #include <cstddef>
@@ -461,9 +462,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // from the value at o plus (c0 - o)·sx, and the value at o steps by sy from row to row, taken exactly
     // on the triangle's first row and on every row that is a multiple of anchor_rows. Each rounded step is
     // within 1.5 units (of 2^-14 raw) while it is below 2^29 units; the value at o, up to 1024 pixels off
-    // the triangle, within 1 + 2^(29+10-30) units; so a value is less than 513 + anchor_rows · 1.5 +
-    // 1024 · 1.5 units from the exact one, below 0.15 raw units: rounded to its raw unit it stays within its
-    // vertices' range (no clamping per pixel). Every value is a function of the pixel and the triangle alone,
+    // the triangle, within 1 + 2^(29+10-30) units (the narrow walk's 64-bit plane: each gradient within 2^-30
+    // raw per sub-pixel, so within 1.5 units); so a value is less than 513 + anchor_rows · 1.5 + 1024 · 1.5
+    // units from the exact one, below 0.15 raw units: rounded to its raw unit it stays within its vertices'
+    // range (no clamping per pixel). Every value is a function of the pixel and the triangle alone,
     // not of where the walk started, so a frame drawn in bands whose first rows are multiples of anchor_rows
     // equals the frame drawn whole. A triangle with a steeper attribute (a
     // sliver: the whole range within a pixel or two across it) takes the exact values at every span's start,

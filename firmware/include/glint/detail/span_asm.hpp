@@ -9,7 +9,7 @@
 //     ones serve shifts, loads and stores; the high ones only move, add and compare) and spills two per
 //     pixel; here the accumulators, the pointer and the temporaries take r0-r7 and the steps and the end the
 //     high registers: 21 instructions per drawn pixel instead of 31. On ARMv7-M one index counting up to zero
-//     addresses both the depth and the pixel and ends the loop: 16 instead of 18.
+//     addresses both the depth and the pixel and ends the loop: 17 instead of 18.
 //   - Halfword stores: the caller checks that the pixels are 2-byte aligned (ARMv6-M has no unaligned
 //     access; on ARMv7-M it would be slower).
 //   - A function of its own (not inlined): its 13 registers would otherwise crowd the rasterizer's walk around
