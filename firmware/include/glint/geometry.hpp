@@ -19,8 +19,8 @@
 //     triangle that needs no clipping by its snapped screen winding, which in front of the eye is the
 //     view-space one; one that does by its plane: with perspective it faces away when N·P0 >= 0.
 //   - Costs: per vertex three divisions, 32-bit ones whenever the values allow (on screen they do): two for
-//     the screen position, one for the depth, which is then within 4.5 of the exact 16-bit value (render.hpp
-//     maps each vertex once); per triangle the screen winding (or, clipped, a 64-bit cross product) for
+//     the screen position, one for the depth (screen_depth), which is then within 4.5 of the exact 16-bit
+//     value (render.hpp maps each vertex once, and takes the depth only of vertices of drawn triangles); per triangle the screen winding (or, clipped, a 64-bit cross product) for
 //     culling. Clipping costs divisions only for the edges it cuts.
 #pragma once
 

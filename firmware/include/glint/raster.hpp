@@ -46,14 +46,11 @@
 #include "glint/detail/integer.hpp"
 #include "glint/fixed.hpp"
 
-// Inlined where speed is asked for (and its constant arguments folded); at -Os left to the compiler, or
-// (GLINT_SPEED_INLINE_OR_CALL) kept a function of its own, called from several places.
+// Inlined where speed is asked for; at -Os a function of its own, called from several places (smaller).
 #if defined(__OPTIMIZE_SIZE__)
-#define GLINT_SPEED_INLINE
-#define GLINT_SPEED_INLINE_OR_CALL __attribute__((noinline))
+#define GLINT_INLINE_UNLESS_SIZE __attribute__((noinline))
 #else
-#define GLINT_SPEED_INLINE __attribute__((always_inline))
-#define GLINT_SPEED_INLINE_OR_CALL __attribute__((always_inline))
+#define GLINT_INLINE_UNLESS_SIZE __attribute__((always_inline))
 #endif
 
 namespace glint {
@@ -136,7 +133,7 @@ struct EdgePoint {
 
 // The first pixel column whose centre is at or right of an edge, ceil(N(y) / D), on successive scanlines, exact,
 // without a division per row: N(y) = (x_top - 8)·dy + (y - y_top)·dx and D = 16·dy grow by 16·dx = qs·D + rs per
-// row, so the quotient steps by qs or qs + 1 (`carry`) and the remainder r = q·D - N stays in [0, D).
+// row, so the quotient steps by qs or qs + 1 and the remainder r = q·D - N stays in [0, D).
 template <typename I>
 struct EdgeWalker {
     I q = 0, r = 0, d = 1, qs = 0, rs = 0;
@@ -160,7 +157,8 @@ struct EdgeWalker {
             ++q;
             r += d;
         }
-    }};
+    }
+};
 
 // Spans are clamped to the window's columns as the edges are walked when optimising for size; else
 // afterwards, only for a triangle whose box reaches past the window's sides (few do).
@@ -174,7 +172,7 @@ inline constexpr bool clamp_while_walking = false;
 // clamped to [0, width] when clamp_while_walking, which leaves an empty span empty), the walker stepped past
 // each row. One edge at a time: its state stays in registers.
 template <typename I>
-GLINT_SPEED_INLINE_OR_CALL constexpr void walk_edge(EdgeWalker<I>& e, I* out, int from, int to, I width) {
+GLINT_INLINE_UNLESS_SIZE constexpr void walk_edge(EdgeWalker<I>& e, I* out, int from, int to, I width) {
     for (int i = from; i < to; ++i) {
         const I c = e.q;
         out[2 * i] = clamp_while_walking ? (c < 0 ? 0 : (c > width ? width : c)) : c;

@@ -130,10 +130,9 @@ struct GouraudSpans {
     constexpr void span(int row, int c0, int c1, std::uint16_t* z, const std::uint32_t (&start)[M], const std::uint32_t (&step)[M]) const {
         std::uint8_t* p = frame.at(c0, row - band);
 #if defined(GLINT_SPAN_ASM)
-        constexpr bool rgb565 = std::is_same_v<Format, Rgb565> || std::is_same_v<Format, Rgb565Be>;
-        if constexpr (Test && Depth && rgb565) {
+        if constexpr (Test && Depth && std::is_same_v<Format, Rgb565>) {
             if (!std::is_constant_evaluated() && (reinterpret_cast<std::uintptr_t>(p) & 1u) == 0 && c1 > c0) {  // aligned: halfword stores
-                detail::gouraud_span_rgb565_asm<std::is_same_v<Format, Rgb565Be>>(z, p, c1 - c0, start, step);
+                detail::gouraud_span_rgb565_asm(z, p, c1 - c0, start, step);
                 return;
             }
         }

@@ -21,12 +21,6 @@ template <> struct wide<std::int32_t> { using type = std::int64_t; };
 template <> struct wide<std::uint32_t> { using type = std::uint64_t; };
 template <typename T> using wide_t = typename wide<T>::type;
 
-// The exact product of two 32-bit integers, in 64 bits (signed if either is). ARMv7-M and x86 form it in one
-// instruction (SMULL, UMULL, IMUL); ARMv6-M multiplies only 32 x 32 -> 32 bits, and for a 64-bit product GCC
-// calls __aeabi_lmul, a full 64 x 64 multiplication (about 45 instructions with the call): there the product
-// is formed from 16-bit halves, four MULS and a few additions (about 28 instructions; not in -Os builds,
-// where the call is smaller). Operands must be
-// 32-bit (or narrower) values: callers cast what they know fits.
 // Whether a 32 x 32 -> 64-bit product is an instruction (not on ARMv6-M, where it is a library call or
 // four 16-bit products).
 #if defined(__ARM_ARCH_6M__)
@@ -42,6 +36,12 @@ inline constexpr bool mul_wide_by_halves = true;
 inline constexpr bool mul_wide_by_halves = false;
 #endif
 
+// The exact product of two 32-bit integers, in 64 bits (signed if either is). ARMv7-M and x86 form it in one
+// instruction (SMULL, UMULL, IMUL); ARMv6-M multiplies only 32 x 32 -> 32 bits, and for a 64-bit product GCC
+// calls __aeabi_lmul, a full 64 x 64 multiplication (about 45 instructions with the call): there the product
+// is formed from 16-bit halves, four MULS and a few additions (about 28 instructions; not in -Os builds,
+// where the call is smaller). Operands must be
+// 32-bit (or narrower) values: callers cast what they know fits.
 template <typename A, typename B>
 struct MulWide {
     static_assert(std::is_integral_v<A> && std::is_integral_v<B> && sizeof(A) <= 4 && sizeof(B) <= 4, "mul_wide: 32-bit operands");

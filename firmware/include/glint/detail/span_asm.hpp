@@ -3,8 +3,9 @@
 // Conventions
 //   - The same pixels as the C loop of render.hpp's GouraudSpans, bit for bit (the QEMU benchmark's frame
 //     checksums equal the host's): the depth is acc0 >> 14 as 16 bits, drawn when below the stored one; the
-//     colour ((acc1 >> 22) << 11) | ((acc2 >> 22) << 5) | (acc3 >> 22), byte-swapped for big-endian RGB565;
-//     every accumulator then steps by its step, modulo 2^32.
+//     colour ((acc1 >> 22) << 11) | ((acc2 >> 22) << 5) | (acc3 >> 22), stored little-endian (Rgb565; the
+//     big-endian Rgb565Be would need a REV16, and no QEMU test draws it yet: it takes the C loop); every
+//     accumulator then steps by its step, modulo 2^32.
 //   - Why assembly: the loop has 13 live values. On ARMv6-M GCC 12 cannot keep them in registers (eight low
 //     ones serve shifts, loads and stores; the high ones only move, add and compare) and spills two per
 //     pixel; here the accumulators, the pointer and the temporaries take r0-r7 and the steps and the end the
@@ -25,8 +26,7 @@
 namespace glint::detail {
 
 // Pixels [0, n) from z (depth, 2 bytes each) and pixel (2 bytes each, aligned), n > 0; acc and step: depth,
-// red, green, blue. Swap: big-endian pixels (REV16 before the store).
-template <bool Swap>
+// red, green, blue.
 [[gnu::noinline]] inline void gouraud_span_rgb565_asm(std::uint16_t* z, std::uint8_t* pixel, int n, const std::uint32_t (&acc)[4],
                                     const std::uint32_t (&step)[4]) {
     std::uint32_t za = acc[0], ra = acc[1], ga = acc[2], ba = acc[3];
@@ -53,9 +53,6 @@ template <bool Swap>
         "orrs  %[t0], %[t1]\n\t"
         "lsrs  %[t1], %[ba], #22\n\t"
         "orrs  %[t0], %[t1]\n\t"
-        ".if %c[swap]\n\t"
-        "rev16 %[t0], %[t0]\n\t"
-        ".endif\n\t"
         "strh  %[t0], [%[z], %[off]]\n"
         "2:\n\t"
         "adds  %[z], #2\n\t"
@@ -67,8 +64,7 @@ template <bool Swap>
         "bne   1b\n\t"
         ".syntax divided\n"
         : [z] "+l"(z), [za] "+l"(za), [ra] "+l"(ra), [ga] "+l"(ga), [ba] "+l"(ba), [t0] "=&l"(t0), [t1] "=&l"(t1)
-        : [off] "l"(off), [dz] "h"(step[0]), [dr] "h"(step[1]), [dg] "h"(step[2]), [db] "h"(step[3]), [end] "h"(end),
-          [swap] "i"(Swap ? 1 : 0)
+        : [off] "l"(off), [dz] "h"(step[0]), [dr] "h"(step[1]), [dg] "h"(step[2]), [db] "h"(step[3]), [end] "h"(end)
         : "cc", "memory");
 #else
     // Both ends, and a byte index from -2n up to 0.
@@ -87,9 +83,6 @@ template <bool Swap>
         "orr   %[t0], %[t1], %[t0], lsl #6\n\t"
         "lsrs  %[t1], %[ba], #22\n\t"
         "orr   %[t0], %[t1], %[t0], lsl #5\n\t"
-        ".if %c[swap]\n\t"
-        "rev16 %[t0], %[t0]\n\t"
-        ".endif\n\t"
         "strh  %[t0], [%[pend], %[i]]\n"
         "2:\n\t"
         "add   %[za], %[za], %[dz]\n\t"
@@ -99,8 +92,7 @@ template <bool Swap>
         "adds  %[i], %[i], #2\n\t"
         "bne   1b\n\t"
         : [i] "+r"(i), [za] "+r"(za), [ra] "+r"(ra), [ga] "+r"(ga), [ba] "+r"(ba), [t0] "=&r"(t0), [t1] "=&r"(t1)
-        : [zend] "r"(zend), [pend] "r"(pend), [dz] "r"(step[0]), [dr] "r"(step[1]), [dg] "r"(step[2]), [db] "r"(step[3]),
-          [swap] "i"(Swap ? 1 : 0)
+        : [zend] "r"(zend), [pend] "r"(pend), [dz] "r"(step[0]), [dr] "r"(step[1]), [dg] "r"(step[2]), [db] "r"(step[3])
         : "cc", "memory");
 #endif
 }
