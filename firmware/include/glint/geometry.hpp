@@ -59,10 +59,13 @@ struct ScreenTriangle {
 
 inline constexpr std::int64_t guard_band = 8;
 
+// View depth d = -z and clip-space w of a view-space point (q16_16 units).
+constexpr std::int64_t view_depth(const Vec3<q16_16>& v) { return -std::int64_t{v.z.raw}; }
+constexpr std::int64_t clip_w(const Projection& p, const Vec3<q16_16>& v) { return p.perspective ? view_depth(v) : std::int64_t{1} << 16; }
+
 constexpr ClipPoint clip_point(const Projection& p, const Vec3<q16_16>& v) {
-    const std::int64_t d = -std::int64_t{v.z.raw};
     return {detail::round_shift(detail::mul_wide(p.sx.raw, v.x.raw), 16), detail::round_shift(detail::mul_wide(p.sy.raw, v.y.raw), 16),
-            p.perspective ? d : (std::int64_t{1} << 16), d};
+            clip_w(p, v), view_depth(v)};
 }
 
 constexpr ClipVertex to_clip(const Projection& p, const Vec3<q16_16>& v, int corner) {

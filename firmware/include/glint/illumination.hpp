@@ -127,12 +127,10 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 // |p| < 2^31 per component: only the direction to the eye is used). Each vector is scaled by a power of two
 // into [1, 2) · 2^30 in length (exact shifts), so one inverse root (two Newton steps, 2^-25) and three
 // products make it a unit vector; then N·L, and R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V)
-// without forming R. Colours: Ip·kd and
-// Ip·ks are formed once per object (exact, 26 fraction bits), and each channel is ambient + Σ Ip·kd·(N·L) +
-// Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at 1 (illuminate() rounds each
-// product: the two differ by rounding only). A normal shorter than 2^-16
-// has no direction (the rounding residue of normals that cancel): the ambient term alone, as for the zero
-// normal.
+// without forming R. Colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits), and each
+// channel is ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at
+// 1 (illuminate() rounds each product: the two differ by rounding only). A normal shorter than 2^-16 has no
+// direction (the rounding residue of normals that cancel): the ambient term alone, as for the zero normal.
 template <int MaxLights>
 struct DirectionalPhong {
     static constexpr int colour_frac = 41;

@@ -288,9 +288,7 @@ template <int Stepped, bool Depth, bool Weights, bool Test, typename I, typename
     static_assert(Depth || !Test, "draw_span: the depth test needs the depth plane");
     constexpr std::size_t N = plane_count<Stepped, Depth>, D = Depth ? 1 : 0;
     if constexpr (!Weights && requires { shade.template span<Test>(row, c0, c1, z, start, step); }) {
-        // The shading stage walks the span itself (see rasterize()).
-        shade.template span<Test>(row, c0, c1, Test ? z + c0 : z, start, step);
-        return;
+        if (shade.template span<Test>(row, c0, c1, Test ? z + c0 : z, start, step)) return;  // walked by the shading stage (see rasterize())
     }
     Shade pixel = shade;  // what it captures by value stays in registers across the pixel stores
     std::uint32_t a[plane_array<Stepped, Depth>], st[plane_array<Stepped, Depth>];
@@ -567,10 +565,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 //            band); without it such a triangle is not drawn.
 //   Depth:   whether the depth test is compiled in (then a null `depth` still disables it at run time);
 //            without it no depth plane is stepped and fragments carry z = 0.
-// Without weights, shade may instead walk each span itself: shade.span<Test>(row, c0, c1, z, start, step)
-// for pixels [c0, c1) of the row, z the depth of pixel c0 when Test, start and step the planes' values at c0
-// and per pixel (depth first when compiled in); drawing a pixel when its depth passes, as above. (One call
-// per span: the per-pixel loop is then compiled on its own, its registers not shared with the walk's.)
+// Without weights, shade may walk a span itself: shade.span<Test>(row, c0, c1, z, start, step) for pixels
+// [c0, c1) of the row, z the depth of pixel c0 when Test, start and step the planes' values at c0 and per
+// pixel (depth first when compiled in), drawing a pixel when its depth passes, as above; it returns whether
+// it did (false: the span is walked here, a fragment at a time).
 template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                          Shade&& shade) {

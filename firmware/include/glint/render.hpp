@@ -119,50 +119,31 @@ struct ColourSteps {
 template <typename Format>
 using Stepping = std::conditional_t<requires { Format::stepped_channels; }, Format, ColourSteps<Format>>;
 
-// Gouraud's spans: the stepped colours stored in the pixel format (Stepping), behind the depth test.
+// Gouraud's pixels: the stepped colours stored in the pixel format (Stepping). On Cortex-M an RGB565 span
+// behind the depth test is walked by the assembly loop (detail/span_asm.hpp); every other span by the
+// rasterizer, a pixel at a time.
 template <typename Format, bool Depth>
 struct GouraudSpans {
     using Steps = Stepping<Format>;
-    static constexpr std::size_t C = static_cast<std::size_t>(Steps::stepped_channels), D = Depth ? 1 : 0, M = C + D;
+    static constexpr std::size_t C = static_cast<std::size_t>(Steps::stepped_channels), M = C + (Depth ? 1 : 0);
     FrameView<Format> frame;
     int band;
     template <bool Test>
-    constexpr void span(int row, int c0, int c1, std::uint16_t* z, const std::uint32_t (&start)[M], const std::uint32_t (&step)[M]) const {
-        std::uint8_t* p = frame.at(c0, row - band);
+    constexpr bool span([[maybe_unused]] int row, [[maybe_unused]] int c0, [[maybe_unused]] int c1, [[maybe_unused]] std::uint16_t* z,
+                        [[maybe_unused]] const std::uint32_t (&start)[M], [[maybe_unused]] const std::uint32_t (&step)[M]) const {
 #if defined(GLINT_SPAN_ASM)
         if constexpr (Test && Depth && std::is_same_v<Format, Rgb565>) {
+            std::uint8_t* p = frame.at(c0, row - band);
             if (!std::is_constant_evaluated() && (reinterpret_cast<std::uintptr_t>(p) & 1u) == 0 && c1 > c0) {  // aligned: halfword stores
                 detail::gouraud_span_rgb565_asm(z, p, c1 - c0, start, step);
-                return;
+                return true;
             }
         }
 #endif
-        std::uint32_t a[M], st[M];
-#pragma GCC unroll 4
-        for (std::size_t k = 0; k < M; ++k) {
-            a[k] = start[k];
-            st[k] = step[k];
-        }
-        for (int n = c1 - c0; n > 0; --n) {
-            const auto z16 = static_cast<std::uint16_t>(a[0] >> step_bits);  // rounding bias included
-            if (!Test || z16 < *z) {
-                if (Test) *z = z16;
-                std::uint32_t c[C];
-#pragma GCC unroll 4
-                for (std::size_t k = 0; k < C; ++k) c[k] = a[D + k];
-                Steps::store_stepped(p, c);
-            }
-            if (Test) ++z;
-            p += Format::bytes;
-#pragma GCC unroll 4
-            for (std::size_t k = 0; k < M; ++k) a[k] += st[k];
-        }
+        return false;
     }
-    // (The walk calls span(); a fragment would be the same pixel.)
     constexpr void operator()(const BasicFragment<static_cast<int>(C)>& fr) const {
-        std::uint32_t c[C];
-        for (std::size_t k = 0; k < C; ++k) c[k] = fr.value[k];
-        Steps::store_stepped(frame.at(fr.x, fr.y - band), c);
+        Steps::store_stepped(frame.at(fr.x, fr.y - band), fr.value);
     }
 };
 
@@ -291,14 +272,14 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             if constexpr (F.depth_test) {
                 for (VertexScratch* s : v) {
                     if ((s->flags & VertexScratch::has_depth) == 0) {
-                        s->screen.z = screen_depth(proj, -std::int64_t{s->position.z.raw});  // the view depth d = -z
+                        s->screen.z = screen_depth(proj, view_depth(s->position));
                         s->flags |= VertexScratch::has_depth;
                     }
                 }
             }
             const ClipVertex* clip[3] = {&unclipped[0], &unclipped[1], &unclipped[2]};
             const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
-            for (int k = 0; k < 3; ++k) unclipped[k].w = proj.perspective ? -std::int64_t{v[k]->position.z.raw} : std::int64_t{1} << 16;  // as clip_point
+            for (int k = 0; k < 3; ++k) unclipped[k].w = clip_w(proj, v[k]->position);
             fn(t, face, clip, sv);
             continue;
         }

@@ -1,9 +1,10 @@
 // glint/detail/span_asm.hpp — Gouraud's span loop for RGB565 behind the depth test, in Cortex-M assembly.
 //
 // Conventions
-//   - The same pixels as the C loop of render.hpp's GouraudSpans, bit for bit (the QEMU benchmark's frame
-//     checksums equal the host's): the depth is acc0 >> 14 as 16 bits, drawn when below the stored one; the
-//     colour ((acc1 >> 22) << 11) | ((acc2 >> 22) << 5) | (acc3 >> 22), stored little-endian (Rgb565; the
+//   - The same pixels as the rasterizer's own loop (raster.hpp's draw_span) storing through render.hpp's
+//     GouraudSpans, bit for bit (the QEMU benchmark's frame checksums equal the host's): the depth is
+//     acc0 >> 14 as 16 bits, drawn when below the stored one; the colour
+//     ((acc1 >> 22) << 11) | ((acc2 >> 22) << 5) | (acc3 >> 22), stored little-endian (Rgb565; the
 //     big-endian Rgb565Be would need a REV16, and no QEMU test draws it yet: it takes the C loop); every
 //     accumulator then steps by its step, modulo 2^32.
 //   - Why assembly: the loop has 13 live values. On ARMv6-M GCC 12 cannot keep them in registers (eight low
