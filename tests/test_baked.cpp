@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "../sim/render/prepare.hpp"
+#include "baked_full.hpp"
+#include "baked_minimal.hpp"
 #include "baked_specular.hpp"
 #include "baked_standard.hpp"
 #include "glint/baked.hpp"
@@ -67,6 +69,19 @@ TEST(Baked, SpecularSceneMatchesTheRunTimeRender) {
         EXPECT_EQ(baked_frame<baked_specular>(frame), runtime_frame<Rgb565>(scene, frame)) << "frame " << frame;
     EXPECT_TRUE(baked_specular::features.phong_specular);
     EXPECT_FALSE(baked_specular::features.blinn_specular);
+}
+
+// The size table's two images (tests/firmware): the minimal one is flat shading without a depth buffer
+// (its own row loop in the rasterizer), the full one Phong shading under four lights with a depth buffer.
+TEST(Baked, FirmwareScenesMatchTheRunTimeRender) {
+    const sim::Scene minimal = sim::load_scene(std::string(GLINT_SCENES) + "/firmware_minimal.toml");
+    for (int frame = 0; frame < baked_minimal::frame_count; ++frame)
+        EXPECT_EQ(baked_frame<baked_minimal>(frame), runtime_frame<Rgb565>(minimal, frame)) << "minimal, frame " << frame;
+    EXPECT_TRUE(baked_minimal::features.flat && !baked_minimal::features.depth_test && !baked_minimal::features.gouraud);
+    const sim::Scene full = sim::load_scene(std::string(GLINT_SCENES) + "/firmware_full.toml");
+    for (int frame = 0; frame < baked_full::frame_count; ++frame)
+        EXPECT_EQ(baked_frame<baked_full>(frame), runtime_frame<typename baked_full::format>(full, frame)) << "full, frame " << frame;
+    EXPECT_TRUE(baked_full::features.phong && baked_full::features.spot_lights && baked_full::features.depth_test);
 }
 
 TEST(Baked, FeaturesFollowTheScene) {

@@ -95,6 +95,6 @@ endforeach()
 # annotates one function's instructions with theirs.
 add_test(NAME mcu.profile
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/profile.py ${CMAKE_CURRENT_BINARY_DIR}/cortex-m3/firmware/apps/bench_flat.elf
-                 --qemu ${GLINT_QEMU_ARM} --nm ${GLINT_ARM_NM} --top 3 --annotate clear_baked)
+                 --qemu ${GLINT_QEMU_ARM} --nm ${GLINT_ARM_NM} --top 3 --annotate render_baked)
 set_tests_properties(mcu.profile PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "Traceback"
-                     PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*\n +count +[0-9,]+ x.*clear_baked[^\n]*:\n +[1-9][0-9,]*  [0-9a-f]+: ")
+                     PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*\n +count +[0-9,]+ x.*render_baked[^\n]*:\n +[1-9][0-9,]*  [0-9a-f]+: ")

@@ -67,42 +67,48 @@ constexpr void render_baked(int frame, const RenderTarget<typename Scene::format
         render<Scene::features>(detail::baked_object<Scene>(i, f), Scene::projection, Scene::lights, target, scratch);
 }
 
-// Fills the frame with the scene's background and the depth buffer with "far".
+// Fills the frame with the scene's background and the depth buffer (when the scene has one) with "far".
 // Word by word where the frame allows (pixels of 1, 2 or 4 bytes, rows of whole words, a word-aligned
-// frame), four words per store instruction on Cortex-M (detail/fill.hpp).
+// frame), four words per store instruction on Cortex-M (detail/fill.hpp); else byte by byte. The
+// background's bytes are formed at compile time.
 template <typename Scene>
 constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
-    constexpr int bytes = Scene::format::bytes;
-    std::uint8_t px[static_cast<std::size_t>(bytes)] = {};
-    Scene::format::store(px, Scene::background);
-    const FrameView<typename Scene::format>& f = target.frame;
+    using Format = typename Scene::format;
+    constexpr int bytes = Format::bytes;
+    struct Pattern {
+        std::uint8_t b[4];
+    };
+    constexpr Pattern pattern = [] {
+        std::uint8_t px[static_cast<std::size_t>(bytes)] = {};
+        Format::store(px, Scene::background);
+        Pattern p{};
+        for (std::size_t i = 0; i < 4; ++i) p.b[i] = px[i % static_cast<std::size_t>(bytes)];
+        return p;
+    }();
+    const FrameView<Format>& f = target.frame;
     const int row = f.width * bytes;
-    bool words = 4 % bytes == 0 && row % 4 == 0 && f.stride % 4 == 0 &&
-                       reinterpret_cast<std::uintptr_t>(f.pixels) % 4 == 0;
-    if (std::is_constant_evaluated()) words = false;
-    if (words) {
-        std::uint8_t pattern[4];
-        for (std::size_t b = 0; b < 4; ++b) pattern[b] = px[b % static_cast<std::size_t>(bytes)];
-        std::uint32_t w = 0;
-        __builtin_memcpy(&w, pattern, 4);
+    if (!std::is_constant_evaluated() && 4 % bytes == 0 && row % 4 == 0 && f.stride % 4 == 0 &&
+        reinterpret_cast<std::uintptr_t>(f.pixels) % 4 == 0) {
+        constexpr std::uint32_t word = __builtin_bit_cast(std::uint32_t, pattern);
         if (f.stride == row) {  // rows back to back: one run
-            detail::fill_words(reinterpret_cast<std::uint32_t*>(f.pixels), static_cast<std::size_t>(row / 4) * static_cast<std::size_t>(f.height), w);
+            detail::fill_words(reinterpret_cast<std::uint32_t*>(f.pixels), static_cast<std::size_t>(row / 4) * static_cast<std::size_t>(f.height), word);
         } else {
-            for (int y = 0; y < f.height; ++y) detail::fill_words(reinterpret_cast<std::uint32_t*>(f.at(0, y)), static_cast<std::size_t>(row / 4), w);
+            for (int y = 0; y < f.height; ++y) detail::fill_words(reinterpret_cast<std::uint32_t*>(f.at(0, y)), static_cast<std::size_t>(row / 4), word);
         }
     } else {
         for (int y = 0; y < f.height; ++y)
-            for (int x = 0; x < f.width; ++x)
-                for (int b = 0; b < bytes; ++b) f.at(x, y)[b] = px[b];
+            for (int i = 0; i < row; ++i) f.at(0, y)[i] = pattern.b[static_cast<std::size_t>(i % bytes)];
     }
-    if (target.depth != nullptr) {
-        const int n = f.width * f.height;
-        int i = 0;
-        if (words && reinterpret_cast<std::uintptr_t>(target.depth) % 4 == 0) {  // two depths per word
-            detail::fill_words(reinterpret_cast<std::uint32_t*>(target.depth), static_cast<std::size_t>(n / 2), 0xFFFFFFFFu);
-            i = n - n % 2;
+    if constexpr (Scene::features.depth_test) {
+        if (target.depth != nullptr) {
+            const int n = f.width * f.height;
+            int i = 0;
+            if (!std::is_constant_evaluated() && reinterpret_cast<std::uintptr_t>(target.depth) % 4 == 0) {  // two depths per word
+                detail::fill_words(reinterpret_cast<std::uint32_t*>(target.depth), static_cast<std::size_t>(n / 2), 0xFFFFFFFFu);
+                i = n - n % 2;
+            }
+            for (; i < n; ++i) target.depth[i] = 0xFFFF;
         }
-        for (; i < n; ++i) target.depth[i] = 0xFFFF;
     }
 }
 

@@ -254,6 +254,9 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             if (area == 0 || (cull_backfaces && area > 0)) continue;
             if (outside_rows(a.y, b.y, c.y)) continue;  // wholly above or below the rows drawn (a band)
         }
+        if constexpr (!F.clipping) {
+            if (!inside) continue;  // cannot happen in a scene baked without clipping
+        }
         Vec3<q2_30> face{};
         if (!inside || need_face_normal) {
             const detail::TriangleCross cross = detail::triangle_cross(p0, p1, p2);
@@ -283,7 +286,6 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             fn(t, face, clip, sv);
             continue;
         }
-        if constexpr (!F.clipping) continue;  // cannot happen in a scene baked without clipping
         const ClipVertex cv[3] = {to_clip(proj, p0, 0), to_clip(proj, p1, 1), to_clip(proj, p2, 2)};
         ClipVertex poly[9];
         const int n = clip_triangle(proj, cv, poly);
@@ -352,12 +354,17 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             if (obj.shading == Shading::flat) {
                 if (t != shaded) {  // the model once per source triangle, at its centroid
                     shaded = t;
-                    const Vec3<q16_16>&p0 = scratch[mesh.index[3 * t]].position, &p1 = scratch[mesh.index[3 * t + 1]].position,
-                                       &p2 = scratch[mesh.index[3 * t + 2]].position;
-                    auto mean = [](q16_16 a, q16_16 b, q16_16 c) {
-                        return q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{a.raw} + b.raw + c.raw) / 3));
-                    };
-                    const Vec3<q16_16> centroid{mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
+                    // Only positional lights and highlights look at the point (the 64-bit divisions are
+                    // library calls, which the compiler would not drop).
+                    Vec3<q16_16> centroid{};
+                    if constexpr (F.point_lights || F.spot_lights || F.specular()) {
+                        const Vec3<q16_16>&p0 = scratch[mesh.index[3 * t]].position, &p1 = scratch[mesh.index[3 * t + 1]].position,
+                                           &p2 = scratch[mesh.index[3 * t + 2]].position;
+                        auto mean = [](q16_16 a, q16_16 b, q16_16 c) {
+                            return q16_16::from_raw(static_cast<std::int32_t>((std::int64_t{a.raw} + b.raw + c.raw) / 3));
+                        };
+                        centroid = {mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
+                    }
                     flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
                 }
                 // One colour: its stored bytes once per triangle, copied per pixel.

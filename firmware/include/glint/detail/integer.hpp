@@ -108,6 +108,9 @@ constexpr W round_shift(W v, int s) {
 // Number of significant bits of v (0 for 0). By binary search where the core has no CLZ (ARMv6-M: the builtin
 // would become a call to __clzsi2): a few shifts and compares.
 template <typename U>
+#if defined(__OPTIMIZE_SIZE__)
+__attribute__((noinline))
+#endif
 constexpr int bit_length(U v) {
     static_assert(std::is_unsigned_v<U>);
 #if defined(__ARM_FEATURE_CLZ) || defined(__x86_64__) || defined(__i386__) || defined(__aarch64__)
