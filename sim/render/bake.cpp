@@ -124,6 +124,19 @@ bool has_wide_triangles(const std::vector<detail::PreparedScene>& frames) {
         }
     return wide;
 }
+// True when every normal the renderer puts through a normal matrix comes out unit (is_unit) in every baked
+// pose: the face normals of objects drawn flat, the others' vertex or corner normals. Then the image needs no
+// normalisation (Features::normalize_normals), and draws what the run-time renderer, which checks, draws.
+bool normals_stay_unit(const std::vector<detail::PreparedScene>& frames) {
+    for (const detail::PreparedScene& ps : frames)
+        for (const detail::PreparedObject& o : ps.objects) {
+            const bool flat = o.core_shading() == glint::Shading::flat;
+            const auto& normals = flat ? o.face_normals : !o.vertex_normals.empty() ? o.vertex_normals : o.corner_normals;
+            for (const auto& n : normals)
+                if (!is_unit(glint::detail::rotate(o.normal_matrix, n))) return false;
+        }
+    return true;
+}
 }  // namespace
 
 std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
@@ -142,6 +155,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
     feat.clipping = !never_clips(frames);
     feat.wide_triangles = has_wide_triangles(frames);
     feat.phong_directional = feat.phong && !feat.point_lights && !feat.spot_lights;
+    feat.normalize_normals = !normals_stay_unit(frames);
     if (opt.depth_buffer) feat.depth_test = true;
     const std::string& n = opt.name;
     std::ostringstream h;
@@ -186,9 +200,17 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
         for (const auto& p : o.positions) h << "    " << lit(p) << ",\n";
         h << "};\ninline constexpr std::uint16_t index_" << i << "[] = {";
         for (std::size_t k = 0; k < o.index.size(); ++k) h << (k % 24 == 0 ? "\n    " : " ") << o.index[k] << ",";
+        h << "\n};\n";
+        // Drawn flat: the face normals, and no vertex normals (never read); else the normals only.
+        if (o.core_shading() == glint::Shading::flat) {
+            h << "inline constexpr glint::Vec3<glint::q2_30> face_normals_" << i << "[] = {\n";
+            for (const auto& v : o.face_normals) h << "    " << lit(v) << ",\n";
+            h << "};\n\n";
+            continue;
+        }
         const bool per_vertex = !o.vertex_normals.empty();
         const auto& normals = per_vertex ? o.vertex_normals : o.corner_normals;
-        h << "\n};\ninline constexpr glint::Vec3<glint::q2_30> normals_" << i << "[] = {\n";
+        h << "inline constexpr glint::Vec3<glint::q2_30> normals_" << i << "[] = {\n";
         for (const auto& v : normals) h << "    " << lit(v) << ",\n";
         h << "};\n";
         if (!per_vertex) {
@@ -208,7 +230,8 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
       << ", .blinn_specular = " << feat.blinn_specular << ", .flat = " << feat.flat << ", .gouraud = " << feat.gouraud
       << ", .phong = " << feat.phong << ",\n                                             .depth_test = " << feat.depth_test
       << ", .perspective_correct = " << feat.perspective_correct << ", .clipping = " << feat.clipping
-      << ", .wide_triangles = " << feat.wide_triangles << ",\n                                             .phong_directional = " << feat.phong_directional << "};\n";
+      << ", .wide_triangles = " << feat.wide_triangles << ",\n                                             .normalize_normals = " << feat.normalize_normals
+      << ", .phong_directional = " << feat.phong_directional << "};\n";
     const Projection& p = ps.projection;
     h << "    static constexpr glint::Projection projection{" << p.perspective << ", " << lit(p.sx) << ", " << lit(p.sy)
       << ",\n                                                " << lit(p.near) << ", " << lit(p.far) << "};\n";
@@ -238,11 +261,13 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
     for (std::size_t i = 0; i < ps.objects.size(); ++i) {
         const detail::PreparedObject& o = ps.objects[i];
         max_vertices = std::max(max_vertices, o.positions.size());
-        const bool per_vertex = !o.vertex_normals.empty();
-        const std::size_t normal_count = per_vertex ? o.vertex_normals.size() : o.corner_normals.size();
-        h << "        {{" << n << "_data::positions_" << i << ", " << o.positions.size() << ", " << n << "_data::index_" << i << ", "
-          << o.index.size() / 3 << ", " << normal_count << ", " << n << "_data::normals_" << i << ", "
-          << (per_vertex ? "nullptr" : n + "_data::normal_index_" + std::to_string(i)) << "},\n         {" << lit(o.material.ka)
+        const bool per_vertex = !o.vertex_normals.empty(), flat = o.core_shading() == glint::Shading::flat;
+        const std::size_t normal_count = flat ? 0 : per_vertex ? o.vertex_normals.size() : o.corner_normals.size();
+        const std::string data = n + "_data::", k = std::to_string(i);
+        h << "        {{" << data << "positions_" << i << ", " << o.positions.size() << ", " << data << "index_" << i << ", "
+          << o.index.size() / 3 << ", " << normal_count << ", " << (flat ? "nullptr" : data + "normals_" + k) << ", "
+          << (flat || per_vertex ? "nullptr" : data + "normal_index_" + k) << ", " << (flat ? data + "face_normals_" + k : "nullptr")
+          << "},\n         {" << lit(o.material.ka)
           << ",\n          " << lit(o.material.kd) << ",\n          " << lit(o.material.ks)
           << ",\n          "
           << (material_table[i].empty() ? "nullptr" : "&" + n + "_data::" + material_table[i]) << ", glint::SpecularModel::"

@@ -85,10 +85,11 @@ Vec3<T> vec(const Scene& s, const Real3& v, const std::string& what) {
 MeshView PreparedObject::view() const {
     if (!vertex_normals.empty())
         return {positions.data(), static_cast<std::uint16_t>(positions.size()), index.data(),
-                static_cast<std::uint16_t>(index.size() / 3), static_cast<std::uint16_t>(vertex_normals.size()), vertex_normals.data(), nullptr};
+                static_cast<std::uint16_t>(index.size() / 3), static_cast<std::uint16_t>(vertex_normals.size()), vertex_normals.data(), nullptr,
+                face_normals.data()};
     return {positions.data(), static_cast<std::uint16_t>(positions.size()), index.data(),
             static_cast<std::uint16_t>(index.size() / 3), static_cast<std::uint16_t>(corner_normals.size()), corner_normals.data(),
-            corner_index.data()};
+            corner_index.data(), face_normals.data()};
 }
 
 glint::Shading PreparedObject::core_shading() const {
@@ -199,6 +200,13 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
             estimate_normals(view, w, fit<q2_30>(scene, std::cos(rad(desc.crease)), name + ".crease"),
                              {offsets.data(), faces.data(), face_normals.data(), weights.data()}, o.corner_normals.data());
         }
+
+        // Each triangle's plane, once (flat shading's normal; what a baked image carries).
+        o.face_normals.resize(corners / 3);
+        for (std::size_t t = 0; t < corners / 3; ++t)
+            o.face_normals[t] = glint::detail::face_normal(view.corner_position(static_cast<std::uint32_t>(t), 0),
+                                                           view.corner_position(static_cast<std::uint32_t>(t), 1),
+                                                           view.corner_position(static_cast<std::uint32_t>(t), 2));
 
         // Smooth meshes have one normal per vertex: keep them per vertex (Gouraud then shades per vertex).
         {

@@ -26,6 +26,7 @@ struct PreparedObject {
     std::vector<Vec3<q2_30>> corner_normals;  // 3 per triangle
     std::vector<std::uint16_t> corner_index;  // corner c uses corner_normals[corner_index[c]]
     std::vector<Vec3<q2_30>> vertex_normals;  // when every corner of each vertex has the same normal
+    std::vector<Vec3<q2_30>> face_normals;    // one per triangle (glint::detail::face_normal)
     Affine model_view;
     NormalMatrix normal_matrix;
     Material material;

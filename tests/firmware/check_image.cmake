@@ -48,7 +48,7 @@ foreach(line IN LISTS lines)
   elseif(sym MATCHES "^(glint_reset|glint_vectors|memcpy|memmove|memset|memcmp|\\(anonymous namespace\\)::(frame|depth|scratch))$")
     # the image's own: startup, block routines, its buffers. Not glint_image_main: the compiler may inline
     # the whole renderer into it (its own frame loop is a few bytes), so it counts as glint's code.
-  elseif(sym MATCHES "_data::(positions|index|normals|normal_index)_[0-9]+$|::poses$")
+  elseif(sym MATCHES "_data::(positions|index|normals|normal_index|face_normals)_[0-9]+$|::poses$")
     math(EXPR mesh "${mesh} + ${size}")
   elseif(type MATCHES "[tTwW]")
     math(EXPR code "${code} + ${size}")

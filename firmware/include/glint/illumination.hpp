@@ -219,7 +219,8 @@ struct DirectionalPhong {
 
 // Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
 // (features.hpp); Dir and MaxLights are deduced.
-template <Features F = all_features, typename Dir, int MaxLights>
+// UnitNormal: the caller knows s.normal is unit (transform.hpp's is_unit), and no normalisation is compiled in.
+template <Features F = all_features, bool UnitNormal = false, typename Dir, int MaxLights>
 constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
                                 const LightSet<MaxLights>& lights) {
     Rgb<u8_24> acc{};
@@ -227,9 +228,12 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
 
     // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
     // used as they are: |N|^2 within 2^-(F-4) of 1 costs one dot product instead of a normalisation.
-    const Dir n2 = dot(s.normal, s.normal);
-    constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
-    const Vec3<Dir> n = (n2.raw > one - tol && n2.raw < one + tol) ? s.normal : normalize(s.normal);
+    Vec3<Dir> n = s.normal;
+    if constexpr (!UnitNormal) {
+        const Dir n2 = dot(s.normal, s.normal);
+        constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
+        if (!(n2.raw > one - tol && n2.raw < one + tol)) n = normalize(s.normal);
+    }
     if (!is_zero(n)) {
         // The eye vector only matters for the specular term.
         Vec3<Dir> view{};

@@ -27,6 +27,9 @@ struct MeshView {
                                                    // beside triangle_count, in what would be padding)
     const Vec3<q2_30>* normals = nullptr;          // optional
     const std::uint16_t* normal_index = nullptr;   // optional: 3 per triangle into normals
+    const Vec3<q2_30>* face_normals = nullptr;     // optional: one per triangle, unit, in model space (detail::
+                                                   // face_normal): flat shading's; without them the renderer
+                                                   // forms each from the view-space positions, every frame
 
     constexpr const Vec3<q16_16>& corner_position(std::uint32_t t, std::uint32_t k) const {
         return positions[index[3 * t + k]];

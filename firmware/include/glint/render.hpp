@@ -19,7 +19,8 @@
 //     scratch entry per mesh vertex. Nothing is allocated. A target may be one band of the frame
 //     (RenderTarget::row_begin, frame_height): the later bands of a frame can reuse the scratch
 //     (vertices_ready), and the bands together equal the frame drawn whole.
-//   - Gouraud and Phong need normals in the mesh (normals.hpp estimates them); flat needs none.
+//   - Gouraud and Phong need normals in the mesh (normals.hpp estimates them). Flat takes the mesh's face
+//     normals (MeshView::face_normals) through the normal matrix, or forms them from the view-space positions.
 #pragma once
 
 #include <cstdint>
@@ -331,7 +332,17 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     Rgb<u1_15> flat_colour{};
     // With one normal per vertex, Gouraud evaluates the model once per vertex (not per corner).
     const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
-    const bool need_face = obj.shading == Shading::flat || !mesh.has_normals();
+    // The normal of a triangle's plane (flat shading, and meshes without normals): the mesh's face normal
+    // when it has them (one product by the normal matrix), else formed from the view-space positions (a
+    // cross product and a 64-bit normalisation, by for_each_screen_triangle). Without normalize_normals the
+    // baker gives every mesh drawn flat its face normals, and the second way is not compiled in.
+    const bool need_face = F.normalize_normals && (obj.shading == Shading::flat || !mesh.has_normals()) && mesh.face_normals == nullptr;
+    auto face_of = [&](std::uint32_t t, const Vec3<q2_30>& computed) {
+        return mesh.face_normals != nullptr ? apply<F.normalize_normals>(obj.normal_matrix, mesh.face_normals[t]) : computed;
+    };
+    // Normals the renderer transformed (or formed) are unit already, as illuminate() would check (is_unit);
+    // without normalize_normals it need not (the baker checked).
+    constexpr bool unit = !F.normalize_normals;
     // Whether every light is directional (always, when no positional light is compiled in): Phong shading
     // then evaluates the model by detail::DirectionalPhong.
     bool directional = true;
@@ -365,7 +376,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         };
                         centroid = {mean(p0.x, p1.x, p2.x), mean(p0.y, p1.y, p2.y), mean(p0.z, p1.z, p2.z)};
                     }
-                    flat_colour = illuminate<F>(SurfacePoint<q2_30>{centroid, face}, eye, mat, lights);
+                    flat_colour = illuminate<F, unit>(SurfacePoint<q2_30>{centroid, face_of(t, face)}, eye, mat, lights);
                 }
                 // One colour: its stored bytes once per triangle, copied per pixel.
                 struct Pixel {
@@ -389,18 +400,19 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         const std::uint32_t i = mesh.index[3 * t + k];
                         VertexScratch& vs = scratch[i];
                         if ((vs.flags & VertexScratch::lit) == 0) {
-                            vs.colour = illuminate<F>(SurfacePoint<q2_30>{vs.position, apply(obj.normal_matrix, mesh.normals[i])}, eye, mat, lights);
+                            vs.colour = illuminate<F, unit>(SurfacePoint<q2_30>{vs.position, apply<F.normalize_normals>(obj.normal_matrix, mesh.normals[i])},
+                                                            eye, mat, lights);
                             vs.flags |= VertexScratch::lit;
                         }
                         corner[k].colour = vs.colour;
                     }
                 } else {
                     for (std::uint32_t k = 0; k < 3; ++k) {
-                        const Vec3<q2_30> n = mesh.has_normals() ? apply(obj.normal_matrix, mesh.corner_normal(t, k)) : face;
+                        const Vec3<q2_30> n = mesh.has_normals() ? apply<F.normalize_normals>(obj.normal_matrix, mesh.corner_normal(t, k)) : face_of(t, face);
                         corner[k].normal = n;
                         corner[k].position = scratch[mesh.index[3 * t + k]].position;
                         if (F.gouraud && obj.shading == Shading::gouraud)
-                            corner[k].colour = illuminate<F>(SurfacePoint<q2_30>{corner[k].position, n}, eye, mat, lights);
+                            corner[k].colour = illuminate<F, unit>(SurfacePoint<q2_30>{corner[k].position, n}, eye, mat, lights);
                     }
                 }
             }

@@ -41,14 +41,27 @@ constexpr Vec3<q16_16> apply(const Affine& a, const Vec3<q16_16>& p) {
             detail::row_dot<q16_16>(a.m[2], p, a.t.z.raw, 16)};
 }
 
-// Direction of the transformed normal (unit length; zero for the zero normal).
+namespace detail {
+// The normal matrix times n, as it comes (not normalised).
+constexpr Vec3<q2_30> rotate(const NormalMatrix& a, const Vec3<q2_30>& n) {
+    return {row_dot<q2_30>(a.m[0], n, 0, 30), row_dot<q2_30>(a.m[1], n, 0, 30), row_dot<q2_30>(a.m[2], n, 0, 30)};
+}
+}  // namespace detail
+
+// Unit length as the renderer takes it: |n|^2 within 2^-26 of 1 (a rotation keeps unit normals unit to a
+// few 2^-30), checked by one dot product instead of a normalisation.
+constexpr bool is_unit(const Vec3<q2_30>& n) {
+    const std::int32_t n2 = dot(n, n).raw, one = std::int32_t{1} << 30;
+    return n2 > one - 16 && n2 < one + 16;
+}
+
+// Direction of the transformed normal (unit length; zero for the zero normal). Renormalize = false: the
+// caller knows the result is unit (is_unit) already, and no normalisation is compiled in.
+template <bool Renormalize = true>
 constexpr Vec3<q2_30> apply(const NormalMatrix& a, const Vec3<q2_30>& n) {
-    const Vec3<q2_30> raw{detail::row_dot<q2_30>(a.m[0], n, 0, 30), detail::row_dot<q2_30>(a.m[1], n, 0, 30),
-                          detail::row_dot<q2_30>(a.m[2], n, 0, 30)};
-    // A rotation keeps unit normals unit (to a few 2^-30): |n|^2 within 2^-26 of 1 costs one dot product
-    // instead of a normalisation.
-    const std::int32_t n2 = dot(raw, raw).raw, one = std::int32_t{1} << 30;
-    return n2 > one - 16 && n2 < one + 16 ? raw : normalize(raw);
+    const Vec3<q2_30> raw = detail::rotate(a, n);
+    if constexpr (!Renormalize) return raw;
+    else return is_unit(raw) ? raw : normalize(raw);
 }
 
 }  // namespace glint
