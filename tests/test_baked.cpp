@@ -95,6 +95,23 @@ TEST(Baked, FeaturesFollowTheScene) {
     EXPECT_FALSE(g.attenuation);  // a = 1, b = c = 0 everywhere
 }
 
+// Normalisation is left out when every transformed normal stays unit (rotations, as the standard scene's),
+// kept when a pose scales unevenly.
+TEST(Baked, NormalisationOnlyWhereAPoseNeedsIt) {
+    sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml");
+    sim::BakeOptions opt;
+    opt.frames = 2;
+    for (sim::Shading shading : {sim::Shading::flat, sim::Shading::gouraud}) {
+        opt.shading = shading;
+        EXPECT_NE(sim::bake_header(scene, opt).find(".normalize_normals = false"), std::string::npos);
+    }
+    scene.objects[0].transform.scale = {1, 2, 1};
+    for (sim::Shading shading : {sim::Shading::flat, sim::Shading::gouraud}) {
+        opt.shading = shading;
+        EXPECT_NE(sim::bake_header(scene, opt).find(".normalize_normals = true"), std::string::npos);
+    }
+}
+
 TEST(Baked, SameSceneSameBytes) {
     const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard.toml");
     sim::BakeOptions opt;

@@ -19,8 +19,9 @@ using namespace glint;
 
 namespace {
 
+// face_normals = false: the meshes without their face normals (flat shading then forms them per frame).
 template <Features F>
-std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading) {
+std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading, bool face_normals = true) {
     const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
     sim::RenderOptions opt;
     opt.shading = shading;
@@ -30,7 +31,9 @@ std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading) {
     std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
     for (const auto& o : ps.objects) {
         std::vector<VertexScratch> scratch(o.positions.size());
-        render<F>(o.render_object(), ps.projection, ps.lights,
+        RenderObject ro = o.render_object();
+        if (!face_normals) ro.mesh.face_normals = nullptr;
+        render<F>(ro, ps.projection, ps.lights,
                   RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()}, scratch.data());
     }
     return frame;
@@ -47,11 +50,35 @@ constexpr Features specular_phong{.point_lights = false, .spot_lights = false, .
                                   .blinn_specular = false, .flat = false, .gouraud = false, .phong = true, .depth_test = true,
                                   .perspective_correct = false};
 
+// The per-channel difference of two RGB565 frames, in levels, and how many pixels differ.
+struct Rgb565Difference {
+    int max_level = 0;
+    std::size_t pixels = 0;
+};
+Rgb565Difference difference(const std::vector<std::uint8_t>& x, const std::vector<std::uint8_t>& y) {
+    Rgb565Difference d;
+    for (std::size_t i = 0; i + 1 < x.size() && i + 1 < y.size(); i += 2) {
+        const unsigned a = x[i] | (unsigned{x[i + 1]} << 8), b = y[i] | (unsigned{y[i + 1]} << 8);
+        if (a == b) continue;
+        ++d.pixels;
+        const int dr = std::abs(static_cast<int>(a >> 11) - static_cast<int>(b >> 11));
+        const int dg = std::abs(static_cast<int>((a >> 5) & 63) - static_cast<int>((b >> 5) & 63));
+        const int db = std::abs(static_cast<int>(a & 31) - static_cast<int>(b & 31));
+        d.max_level = std::max({d.max_level, dr, dg, db});
+    }
+    return d;
+}
+
 }  // namespace
 
 TEST(Features, SpecialisedRendererDrawsTheSamePixels) {
     EXPECT_EQ(draw<standard_gouraud>("standard.toml", sim::Shading::gouraud), draw<all_features>("standard.toml", sim::Shading::gouraud));
     EXPECT_EQ(draw<standard_flat>("standard.toml", sim::Shading::flat), draw<all_features>("standard.toml", sim::Shading::flat));
+    // Without normalisation (what the baker sets when every transformed normal stays unit): the same pixels.
+    constexpr Features unnormalised_flat = [] { Features f = standard_flat; f.normalize_normals = false; return f; }();
+    constexpr Features unnormalised_gouraud = [] { Features f = standard_gouraud; f.normalize_normals = false; return f; }();
+    EXPECT_EQ(draw<unnormalised_flat>("standard.toml", sim::Shading::flat), draw<all_features>("standard.toml", sim::Shading::flat));
+    EXPECT_EQ(draw<unnormalised_gouraud>("standard.toml", sim::Shading::gouraud), draw<all_features>("standard.toml", sim::Shading::gouraud));
     EXPECT_EQ(draw<specular_phong>("standard_specular.toml", sim::Shading::phong),
               draw<all_features>("standard_specular.toml", sim::Shading::phong));
 }
@@ -66,22 +93,28 @@ TEST(Features, DirectionalPhongPathAgreesWithTheGeneralOne) {
     for (const char* file : {"standard_specular.toml", "coarse_highlight.toml", "exponents.toml"}) {
         const auto fast = draw<all_features>(file, sim::Shading::phong), slow = draw<general>(file, sim::Shading::phong);
         ASSERT_EQ(fast.size(), slow.size());
-        int max_level = 0;
-        std::size_t differ = 0;
-        for (std::size_t i = 0; i < fast.size(); i += 2) {
-            const unsigned a = fast[i] | (unsigned{fast[i + 1]} << 8), b = slow[i] | (unsigned{slow[i + 1]} << 8);
-            if (a == b) continue;
-            ++differ;
-            const int dr = std::abs(static_cast<int>(a >> 11) - static_cast<int>(b >> 11));
-            const int dg = std::abs(static_cast<int>((a >> 5) & 63) - static_cast<int>((b >> 5) & 63));
-            const int db = std::abs(static_cast<int>(a & 31) - static_cast<int>(b & 31));
-            max_level = std::max({max_level, dr, dg, db});
-        }
-        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, differ, fast.size() / 2, max_level);
-        EXPECT_LE(max_level, 1) << file;
-        differ_anywhere += differ;
+        const Rgb565Difference d = difference(fast, slow);
+        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, d.pixels, fast.size() / 2, d.max_level);
+        EXPECT_LE(d.max_level, 1) << file;
+        differ_anywhere += d.pixels;
     }
     EXPECT_GT(differ_anywhere, 0u) << "the two paths drew the same pixels everywhere: is the switch still switching?";
+}
+
+// Flat shading with the mesh's face normals (through the normal matrix) against the normals formed from the
+// view-space positions: the same planes, rounded differently, so within one RGB565 level; and not the same
+// image, or the face normals would not be used.
+TEST(Features, FaceNormalsAgreeWithThePlanesOfTheTransformedPositions) {
+    std::size_t differ_anywhere = 0;
+    for (const char* file : {"standard.toml", "light_point.toml", "teapot.toml"}) {
+        const auto baked = draw<all_features>(file, sim::Shading::flat), formed = draw<all_features>(file, sim::Shading::flat, false);
+        ASSERT_EQ(baked.size(), formed.size());
+        const Rgb565Difference d = difference(baked, formed);
+        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, d.pixels, baked.size() / 2, d.max_level);
+        EXPECT_LE(d.max_level, 1) << file;
+        differ_anywhere += d.pixels;
+    }
+    EXPECT_GT(differ_anywhere, 0u) << "face normals or not, the same pixels everywhere: are they used?";
 }
 
 TEST(Features, WhatIsLeftOutBehavesAsAbsent) {
