@@ -46,13 +46,6 @@
 #include "glint/detail/integer.hpp"
 #include "glint/fixed.hpp"
 
-// Inlined where speed is asked for; at -Os a function of its own, called from several places (smaller).
-#if defined(__OPTIMIZE_SIZE__)
-#define GLINT_INLINE_UNLESS_SIZE __attribute__((noinline))
-#else
-#define GLINT_INLINE_UNLESS_SIZE __attribute__((always_inline))
-#endif
-
 namespace glint {
 
 struct ScreenVertex {
@@ -81,9 +74,16 @@ using Fragment = BasicFragment<0>;
 
 namespace detail {
 
+// ceil(n / d) and floor(n / d) for d > 0, each one division (which truncates toward zero) and a correction.
 template <typename I>
-constexpr I ceil_div(I n, I d) {  // d > 0
-    return n >= 0 ? (n + d - 1) / d : -((-n) / d);
+constexpr I ceil_div(I n, I d) {
+    const I q = n / d;
+    return q * d < n ? q + 1 : q;
+}
+template <typename I>
+constexpr I floor_div(I n, I d) {
+    const I q = n / d;
+    return q * d > n ? q - 1 : q;
 }
 
 // 1/a for 0 < a < 2^62, as m · 2^-shift with m in (2^31, 2^32), within 2^-30: one 32-bit division and two
@@ -147,7 +147,7 @@ struct EdgeWalker {
         r = q * d - n;
         q += ox;
         const I inc = 16 * dx;
-        qs = inc >= 0 ? inc / d : -ceil_div(-inc, d);  // floor
+        qs = floor_div(inc, d);
         rs = inc - qs * d;
     }
     constexpr void next() {  // N grows by qs·D + rs: r = q·D - N drops by rs, and below 0 the quotient steps once more
@@ -191,13 +191,21 @@ struct TriangleBox {
     std::int32_t minx = 0, maxx = 0;
     bool narrow = false;  // the 32-bit walk fits: coordinates relative to the box below 2^14 (products below 2^29)
 };
+// Wide = false: the area only of a narrow triangle (0 for a wider one, which is then not drawn).
+template <bool Wide = true>
 constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
     TriangleBox b;
-    b.area_signed = (std::int64_t{v[1].x} - v[0].x) * (std::int64_t{v[2].y} - v[0].y) - (std::int64_t{v[2].x} - v[0].x) * (std::int64_t{v[1].y} - v[0].y);
     b.minx = min3(v[0].x, v[1].x, v[2].x);
     b.maxx = max3(v[0].x, v[1].x, v[2].x);
     constexpr std::int64_t lim = (1 << 14) - 32;
     b.narrow = std::int64_t{b.maxx} - b.minx < lim && std::int64_t{max3(v[0].y, v[1].y, v[2].y)} - min3(v[0].y, v[1].y, v[2].y) < lim;
+    const std::int64_t ux = std::int64_t{v[1].x} - v[0].x, uy = std::int64_t{v[1].y} - v[0].y;
+    const std::int64_t wx = std::int64_t{v[2].x} - v[0].x, wy = std::int64_t{v[2].y} - v[0].y;
+    if (b.narrow) {  // differences below 2^14: 32-bit products (on ARMv6-M no library call)
+        b.area_signed = static_cast<std::int32_t>(ux) * static_cast<std::int32_t>(wy) - static_cast<std::int32_t>(wx) * static_cast<std::int32_t>(uy);
+    } else if constexpr (Wide) {
+        b.area_signed = ux * wy - wx * uy;
+    }
     return b;
 }
 
@@ -445,13 +453,9 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     I y = static_cast<I>(16 * (row - oy) + 8);
     bool upper = y < mid.y;  // the short edge in use: top -> mid, then mid -> bottom
     const EdgePoint &short_top = upper ? top : mid, &short_bottom = upper ? mid : bot;
-    if (long_left) {
-        lw.start(top, bot, y, ox_i);
-        rw.start(short_top, short_bottom, y, ox_i);
-    } else {
-        lw.start(short_top, short_bottom, y, ox_i);
-        rw.start(top, bot, y, ox_i);
-    }
+    EdgeWalker<I>&long_edge = long_left ? lw : rw, &short_edge = long_left ? rw : lw;
+    long_edge.start(top, bot, y, ox_i);
+    short_edge.start(short_top, short_bottom, y, ox_i);
 
     // The values along a column o: the window's column 0 where the box starts left of it (clamped to the
     // box, which keeps the narrow walk's products in 32 bits), else the box's first column. A span starts
@@ -477,7 +481,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     if constexpr (N == 0 && !Weights) {
         // Nothing interpolated (flat shading without a depth buffer): the chunks below exist for the planes'
         // exact values, so here simply one row after the other, both edges stepped per row. Same spans.
-        EdgeWalker<I>& short_edge = long_left ? rw : lw;
         for (; row < row_end; ++row) {
             if (upper && y >= mid.y) {
                 short_edge.start(mid, bot, y, ox_i);
@@ -515,7 +518,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             y_change = static_cast<I>(chunk_y + 16 * m);
             change = before <= n && chunk_row + m < row_end;  // (then y_change >= mid.y)
         }
-        EdgeWalker<I>&long_edge = long_left ? lw : rw, &short_edge = long_left ? rw : lw;
         I* const long_out = &spans[0][long_left ? 0 : 1];
         I* const short_out = &spans[0][long_left ? 1 : 0];
         const I width = static_cast<I>(win.width);
@@ -593,7 +595,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                          Shade&& shade) {
-    const detail::TriangleBox box = detail::measure(v);
+    const detail::TriangleBox box = detail::measure<Wide>(v);
     if (box.area_signed == 0) return;  // zero area
     if (box.narrow) {
         detail::rasterize_in<Stepped, Weights, Depth, std::int32_t>(v, box, values, win, depth, shade);

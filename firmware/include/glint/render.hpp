@@ -439,7 +439,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 // Directional lights only (the common case, and every baked scene without positional lights):
                 // normal and position as exact planes, evaluated per pixel, then one inverse root each.
                 if (obj.shading == Shading::phong && directional && !correct && fast_specular) {
-                    const detail::TriangleBox box = detail::measure(sv);
+                    const detail::TriangleBox box = detail::measure<F.wide_triangles>(sv);
                     if (box.area_signed == 0) return;  // draws nothing
                     if (box.narrow) {
                         std::int32_t values[6][3];

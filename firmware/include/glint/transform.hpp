@@ -28,11 +28,18 @@ struct NormalMatrix {
 };
 
 namespace detail {
+// One row of a matrix times a vector, on raw 32-bit values: one function for every format (at -Os one copy).
+GLINT_INLINE_UNLESS_SIZE constexpr std::int32_t row_dot_raw(std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t x, std::int32_t y,
+                                                            std::int32_t z, std::int64_t offset_raw, int shift) {
+    // Each product >> 2 first, so three of them cannot overflow whatever the inputs (as in dot()).
+    const std::int64_t s = (mul_wide(a, x) >> 2) + (mul_wide(b, y) >> 2) + (mul_wide(c, z) >> 2);
+    return saturate<std::int32_t>(round_shift(s, shift - 2) + offset_raw);
+}
 template <typename Out, typename MatT, typename InT>
 constexpr Out row_dot(const MatT (&row)[3], const Vec3<InT>& v, std::int64_t offset_raw, int shift) {
-    // Each product >> 2 first, so three of them cannot overflow whatever the inputs (as in dot()).
-    const std::int64_t s = (mul_wide(row[0].raw, v.x.raw) >> 2) + (mul_wide(row[1].raw, v.y.raw) >> 2) + (mul_wide(row[2].raw, v.z.raw) >> 2);
-    return Out::from_raw(saturate<typename Out::rep>(round_shift(s, shift - 2) + offset_raw));
+    static_assert(sizeof(typename Out::rep) == 4 && Out::is_signed && sizeof(typename MatT::rep) == 4 && sizeof(typename InT::rep) == 4,
+                  "row_dot: signed 32-bit formats");
+    return Out::from_raw(row_dot_raw(row[0].raw, row[1].raw, row[2].raw, v.x.raw, v.y.raw, v.z.raw, offset_raw, shift));
 }
 }  // namespace detail
 

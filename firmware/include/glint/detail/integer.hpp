@@ -12,6 +12,13 @@
 #include <limits>
 #include <type_traits>
 
+// Inlined where speed is asked for; at -Os a function of its own, called from several places (smaller).
+#if defined(__OPTIMIZE_SIZE__)
+#define GLINT_INLINE_UNLESS_SIZE __attribute__((noinline))
+#else
+#define GLINT_INLINE_UNLESS_SIZE __attribute__((always_inline))
+#endif
+
 namespace glint::detail {
 
 template <typename T> struct wide;
