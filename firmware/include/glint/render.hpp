@@ -247,10 +247,11 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             const std::int32_t ux = b.x - a.x, uy = b.y - a.y, wx = c.x - a.x, wy = c.y - a.y;  // |.| < 2^21
             // On screen every difference is within (-2^15, 2^15), and the products fit 32 bits: tested at once,
             // as each difference plus 2^15 below 2^16 (unsigned, so negative ones fail too).
-            // (Where a 32 x 32 -> 64-bit product is one instruction, the test would cost more than it saves.)
+            // (Where a 32 x 32 -> 64-bit product is one instruction, the test would cost more than it saves; and
+            // when optimising for size, the library's products alone are smaller.)
             constexpr std::uint32_t lim = 1u << 15;
             auto off = [](std::int32_t d) { return static_cast<std::uint32_t>(d) + lim; };
-            const bool small = !detail::has_long_multiply && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
+            const bool small = !detail::has_long_multiply && !detail::optimise_size && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
             const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
             if (outside_rows(a.y, b.y, c.y)) continue;  // wholly above or below the rows drawn (a band)

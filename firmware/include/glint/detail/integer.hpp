@@ -28,6 +28,12 @@ template <> struct wide<std::int32_t> { using type = std::int64_t; };
 template <> struct wide<std::uint32_t> { using type = std::uint64_t; };
 template <typename T> using wide_t = typename wide<T>::type;
 
+// Whether the build optimises for size (-Os): then a few speed-ups that cost code are left out.
+#if defined(__OPTIMIZE_SIZE__)
+inline constexpr bool optimise_size = true;
+#else
+inline constexpr bool optimise_size = false;
+#endif
 // Whether a 32 x 32 -> 64-bit product is an instruction (not on ARMv6-M, where it is a library call or
 // four 16-bit products).
 #if defined(__ARM_ARCH_6M__)
