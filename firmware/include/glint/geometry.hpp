@@ -120,7 +120,7 @@ constexpr std::int64_t plane_distance(const ClipPoint& v, int k, std::int64_t ne
 // instruction on Cortex-M3 instead of a 64-bit division, a short call instead of a long one on M0).
 constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
     constexpr std::int64_t lim = std::int64_t{1} << 30;
-    if (q > -lim && q < lim && r < lim) {
+    if (!optimise_size && q > -lim && q < lim && r < lim) {  // (when optimising for size, the 64-bit division alone)
         const auto q32 = static_cast<std::int32_t>(q), r32 = static_cast<std::int32_t>(r);
         return q32 >= 0 ? (q32 + r32 / 2) / r32 : -((-q32 + r32 / 2) / r32);
     }
@@ -209,7 +209,7 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int wi
     const std::int64_t w = c.w > 0 ? c.w : 1;
     // hw · x: a 32 x 32-bit product where x fits 32 bits (always, on screen).
     auto scaled = [](std::int64_t h, std::int64_t x) {
-        return x == static_cast<std::int32_t>(x) ? detail::mul_wide(static_cast<std::int32_t>(h), static_cast<std::int32_t>(x)) : h * x;
+        return !detail::optimise_size && x == static_cast<std::int32_t>(x) ? detail::mul_wide(static_cast<std::int32_t>(h), static_cast<std::int32_t>(x)) : h * x;
     };
     s.x = static_cast<std::int32_t>(hw + detail::round_div(scaled(hw, c.x), w));
     s.y = static_cast<std::int32_t>(hh - detail::round_div(scaled(hh, c.y), w));

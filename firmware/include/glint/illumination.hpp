@@ -224,6 +224,8 @@ template <Features F = all_features, bool UnitNormal = false, typename Dir, int 
 constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
                                 const LightSet<MaxLights>& lights) {
     Rgb<u8_24> acc{};
+    // The channel loops unrolled: each index then names its member (Rgb's operator[] is a choice otherwise).
+#pragma GCC unroll 3
     for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
 
     // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
@@ -244,6 +246,7 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
             const Light& light = lights.light[static_cast<unsigned>(i)];
             const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view, has_view, m);
             if (!t.lit || t.scale.raw == 0) continue;
+#pragma GCC unroll 3
             for (std::size_t c = 0; c < 3; ++c) {
                 // kd·(N·L) + ks·x^n can reach 2: u1_15 holds up to 1.99997 and saturates beyond.
                 const u1_15 surface = mul<u1_15>(m.kd[c], t.ndl) + mul<u1_15>(m.ks[c], t.power);
@@ -253,6 +256,7 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
         }
     }
     Rgb<u1_15> out{};
+#pragma GCC unroll 3
     for (std::size_t c = 0; c < 3; ++c) {
         out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
     }

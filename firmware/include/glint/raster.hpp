@@ -136,7 +136,7 @@ struct EdgePoint {
 // row, so the quotient steps by qs or qs + 1 and the remainder r = q·D - N stays in [0, D).
 template <typename I>
 struct EdgeWalker {
-    I q = 0, r = 0, d = 1, qs = 0, rs = 0;
+    I q, r, d, qs, rs;  // all set by start() (no initialisers: nothing stored before it)
     // q is offset by ox (the walk's coordinates are relative to a box; its columns are not).
     template <typename Point>  // ScreenVertex or EdgePoint
     constexpr void start(const Point& top, const Point& bottom, I y, I ox = 0) {
@@ -188,7 +188,7 @@ inline constexpr int anchor_rows = 16;  // see rasterize_in: bands of a multiple
 // its bounding box's columns.
 struct TriangleBox {
     std::int64_t area_signed = 0;
-    std::int32_t minx = 0, maxx = 0;
+    std::int32_t minx = 0, maxx = 0, miny = 0, maxy = 0;
     bool narrow = false;  // the 32-bit walk fits: coordinates relative to the box below 2^14 (products below 2^29)
 };
 // Wide = false: the area only of a narrow triangle (0 for a wider one, which is then not drawn).
@@ -197,8 +197,10 @@ constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
     TriangleBox b;
     b.minx = min3(v[0].x, v[1].x, v[2].x);
     b.maxx = max3(v[0].x, v[1].x, v[2].x);
+    b.miny = min3(v[0].y, v[1].y, v[2].y);
+    b.maxy = max3(v[0].y, v[1].y, v[2].y);
     constexpr std::int64_t lim = (1 << 14) - 32;
-    b.narrow = std::int64_t{b.maxx} - b.minx < lim && std::int64_t{max3(v[0].y, v[1].y, v[2].y)} - min3(v[0].y, v[1].y, v[2].y) < lim;
+    b.narrow = std::int64_t{b.maxx} - b.minx < lim && std::int64_t{b.maxy} - b.miny < lim;
     const std::int64_t ux = std::int64_t{v[1].x} - v[0].x, uy = std::int64_t{v[1].y} - v[0].y;
     const std::int64_t wx = std::int64_t{v[2].x} - v[0].x, wy = std::int64_t{v[2].y} - v[0].y;
     if (b.narrow) {  // differences below 2^14: 32-bit products (on ARMv6-M no library call)
@@ -338,16 +340,10 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
     const std::int64_t area = box.area_signed * sign;
 
-    // Sort by y (stable on ties, which only decides which horizontal edge is skipped).
-    int i0 = 0, i1 = 1, i2 = 2;
-    if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
-    if (v[i2].y < v[i1].y) { const int t = i1; i1 = i2; i2 = t; }
-    if (v[i1].y < v[i0].y) { const int t = i0; i0 = i1; i1 = t; }
-
     // Rows whose centre y satisfies top.y <= y < bot.y, inside the window.
     // ceil((y - 8) / 16) by an arithmetic shift (|y| < 2^21: no overflow, and >> floors negative values too).
-    std::int32_t first = (v[i0].y + 7) >> 4;
-    std::int32_t last = (v[i2].y + 7) >> 4;
+    std::int32_t first = (box.miny + 7) >> 4;
+    std::int32_t last = (box.maxy + 7) >> 4;
     if (first < win.row_begin) first = win.row_begin;
     if (last > win.row_end) last = win.row_end;
     if (first >= last) return;
@@ -355,11 +351,16 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     const int row_end = last;
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
-    const std::int64_t ox = box.minx >> 4, oy = v[i0].y >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
+    const std::int64_t ox = box.minx >> 4, oy = box.miny >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
     // (Points, not ScreenVertex: no default member initialisers, so not zeroed before the loop fills them.)
     EdgePoint r[3];
     for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy)};
-    const EdgePoint &top = r[i0], &mid = r[i1], &bot = r[i2];
+    // Sorted by y (stable on ties, which only decides which horizontal edge is skipped).
+    const EdgePoint *pt = &r[0], *pm = &r[1], *pb = &r[2];
+    if (pm->y < pt->y) { const EdgePoint* t = pt; pt = pm; pm = t; }
+    if (pb->y < pm->y) { const EdgePoint* t = pm; pm = pb; pb = t; }
+    if (pm->y < pt->y) { const EdgePoint* t = pt; pt = pm; pm = t; }
+    const EdgePoint &top = *pt, &mid = *pm, &bot = *pb;
     const I ox_i = static_cast<I>(ox);
 
     const std::int64_t dx20 = std::int64_t{r[2].x} - r[0].x, dy20 = std::int64_t{r[2].y} - r[0].y;
