@@ -118,7 +118,7 @@ constexpr std::int64_t plane_distance(const ClipPoint& v, int k, std::int64_t ne
 
 // q / r rounded to nearest for r > 0. In 32 bits when both fit, as they do on screen (the same quotient: one
 // instruction on Cortex-M3 instead of a 64-bit division, a short call instead of a long one on M0).
-constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
+GLINT_INLINE_UNLESS_SIZE constexpr std::int64_t round_div(std::int64_t q, std::int64_t r) {
     constexpr std::int64_t lim = std::int64_t{1} << 30;
     if (!optimise_size && q > -lim && q < lim && r < lim) {  // (when optimising for size, the 64-bit division alone)
         const auto q32 = static_cast<std::int32_t>(q), r32 = static_cast<std::int32_t>(r);

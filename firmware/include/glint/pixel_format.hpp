@@ -31,7 +31,7 @@ namespace detail {
 // c's raw value clamped to [0, 1] (u1_15 holds up to 2).
 constexpr std::uint32_t unit_raw(u1_15 c) { return c.raw > 32768u ? 32768u : std::uint32_t{c.raw}; }
 // round(c · max) for c in u1_15 clamped to [0, 1].
-constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) { return (unit_raw(c) * max + 16384u) >> 15; }
+GLINT_INLINE_UNLESS_SIZE constexpr std::uint32_t quantize_channel(u1_15 c, std::uint32_t max) { return (unit_raw(c) * max + 16384u) >> 15; }
 constexpr u1_15 expand_channel(std::uint32_t v, std::uint32_t max) {
     return u1_15::from_raw(static_cast<std::uint16_t>((v * 32768u + max / 2) / max));
 }

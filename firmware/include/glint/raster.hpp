@@ -199,8 +199,9 @@ constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
     b.maxx = max3(v[0].x, v[1].x, v[2].x);
     b.miny = min3(v[0].y, v[1].y, v[2].y);
     b.maxy = max3(v[0].y, v[1].y, v[2].y);
-    constexpr std::int64_t lim = (1 << 14) - 32;
-    b.narrow = std::int64_t{b.maxx} - b.minx < lim && std::int64_t{b.maxy} - b.miny < lim;
+    constexpr std::uint32_t lim = (1u << 14) - 32;
+    // (|x|, |y| < 2^21: the differences fit 32 bits.)
+    b.narrow = static_cast<std::uint32_t>(b.maxx - b.minx) < lim && static_cast<std::uint32_t>(b.maxy - b.miny) < lim;
     const std::int64_t ux = std::int64_t{v[1].x} - v[0].x, uy = std::int64_t{v[1].y} - v[0].y;
     const std::int64_t wx = std::int64_t{v[2].x} - v[0].x, wy = std::int64_t{v[2].y} - v[0].y;
     if (b.narrow) {  // differences below 2^14: 32-bit products (on ARMv6-M no library call)

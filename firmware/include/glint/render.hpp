@@ -284,7 +284,9 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             }
             const ClipVertex* clip[3] = {&unclipped[0], &unclipped[1], &unclipped[2]};
             const ScreenVertex sv[3] = {v[0]->screen, v[1]->screen, v[2]->screen};
-            for (int k = 0; k < 3; ++k) unclipped[k].w = clip_w(proj, v[k]->position);
+            if constexpr (F.perspective_correct) {  // only the perspective correction reads w
+                for (int k = 0; k < 3; ++k) unclipped[k].w = clip_w(proj, v[k]->position);
+            }
             fn(t, face, clip, sv);
             continue;
         }
