@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <vector>
 
 #include "../sim/render/prepare.hpp"
@@ -115,6 +116,50 @@ TEST(Features, FaceNormalsAgreeWithThePlanesOfTheTransformedPositions) {
         differ_anywhere += d.pixels;
     }
     EXPECT_GT(differ_anywhere, 0u) << "face normals or not, the same pixels everywhere: are they used?";
+}
+
+// illuminate() under directional lights without a highlight has its own form on the raw integers
+// (illumination.hpp): the same colours as the general form, exactly, over random normals (unit and not),
+// materials, intensities up to 32 and one to four lights, positional ones among them (left out: they add
+// nothing, so the general form is given the directional ones only).
+TEST(Features, DiffuseDirectionalIlluminationEqualsTheGeneralForm) {
+    constexpr Features diffuse{.point_lights = false, .spot_lights = false, .attenuation = false, .phong_specular = false,
+                               .blinn_specular = false};
+    std::mt19937 rng(12);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    auto raw16 = [&](std::uint32_t hi) { return static_cast<std::uint16_t>(std::uniform_int_distribution<std::uint32_t>(0, hi)(rng)); };
+    auto dir = [&](double len) {
+        double x, y, z, n;
+        do {
+            x = uni(-1, 1), y = uni(-1, 1), z = uni(-1, 1);
+            n = std::sqrt(x * x + y * y + z * z);
+        } while (n < 0.1 || n > 1);
+        return Vec3<q2_30>{q2_30::from_raw(static_cast<std::int32_t>(std::lround(x / n * len * (1 << 30)))),
+                           q2_30::from_raw(static_cast<std::int32_t>(std::lround(y / n * len * (1 << 30)))),
+                           q2_30::from_raw(static_cast<std::int32_t>(std::lround(z / n * len * (1 << 30))))};
+    };
+    int lit = 0;
+    for (int i = 0; i < 200000; ++i) {
+        LightSet<4> all{}, directional{};
+        all.ambient = directional.ambient = {u5_11::from_raw(raw16(4096)), u5_11::from_raw(raw16(4096)), u5_11::from_raw(raw16(4096))};
+        all.count = static_cast<std::uint8_t>(1 + i % 4);
+        for (int k = 0; k < all.count; ++k) {
+            Light l;
+            l.type = k == 2 ? LightType::point : LightType::directional;
+            l.intensity = {u5_11::from_raw(raw16(65535)), u5_11::from_raw(raw16(65535)), u5_11::from_raw(raw16(65535))};
+            l.direction = dir(1);
+            all.light[static_cast<unsigned>(k)] = l;
+            if (l.type == LightType::directional) directional.light[directional.count++] = l;
+        }
+        Material m;
+        m.ka = {u1_15::from_raw(raw16(32768)), u1_15::from_raw(raw16(32768)), u1_15::from_raw(raw16(32768))};
+        m.kd = {u1_15::from_raw(raw16(65535)), u1_15::from_raw(raw16(65535)), u1_15::from_raw(raw16(65535))};
+        const SurfacePoint<q2_30> p{{}, dir(i % 3 == 0 ? uni(0.2, 1.9) : 1)};
+        const Rgb<u1_15> a = illuminate<diffuse>(p, Vec3<q16_16>{}, m, all), b = illuminate<all_features>(p, Vec3<q16_16>{}, m, directional);
+        ASSERT_EQ(a, b) << "case " << i;
+        lit += a != illuminate<all_features>(SurfacePoint<q2_30>{{}, {}}, Vec3<q16_16>{}, m, directional);
+    }
+    EXPECT_GT(lit, 100000);  // most cases are lit, not ambient alone
 }
 
 TEST(Features, WhatIsLeftOutBehavesAsAbsent) {

@@ -236,6 +236,35 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
         constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
         if (!(n2.raw > one - tol && n2.raw < one + tol)) n = normalize(s.normal);
     }
+    if constexpr (std::is_same_v<Dir, q2_30> && !F.specular() && !F.point_lights && !F.spot_lights) {
+        // Directional lights and no highlight: the terms below with x^n = 0 and a scale of 1, written on the raw
+        // integers with the same roundings (test_illumination checks both give the same colours), which GCC
+        // compiles to far less code than the general form with those constants folded in.
+        std::uint32_t a[3];
+#pragma GCC unroll 3
+        for (std::size_t c = 0; c < 3; ++c) a[c] = (std::uint32_t{lights.ambient[c].raw} * m.ka[c].raw + 2) >> 2;  // mul<u8_24>
+        const int count = lights.count < MaxLights ? lights.count : MaxLights;
+        for (int i = 0; i < count; ++i) {
+            const Light& light = lights.light[static_cast<unsigned>(i)];
+            if (light.type != LightType::directional) continue;  // not compiled in: adds nothing
+            const std::int32_t ndl = dot(n, light.direction).raw;
+            if (ndl <= 0) continue;
+            const std::uint32_t nd = (static_cast<std::uint32_t>(ndl) + 16384u) >> 15;  // convert<u1_15>, saturated below
+            const std::uint32_t nd16 = nd > 65535u ? 65535u : nd;
+#pragma GCC unroll 3
+            for (std::size_t c = 0; c < 3; ++c) {
+                const std::uint32_t surface = (m.kd[c].raw * nd16 + 16384u) >> 15;             // mul<u1_15>
+                const std::uint32_t scaled = surface > 65535u ? 65535u : surface;
+                const std::uint64_t sum = std::uint64_t{a[c]} + ((scaled * light.intensity[c].raw + 2u) >> 2);  // mul<u8_24>, +
+                a[c] = sum > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(sum);
+            }
+        }
+        Rgb<u1_15> out{};
+#pragma GCC unroll 3
+        for (std::size_t c = 0; c < 3; ++c)
+            out[c] = u1_15::from_raw(static_cast<std::uint16_t>(a[c] >= (1u << 24) ? 32768u : (a[c] + 256u) >> 9));
+        return out;
+    }
     if (!is_zero(n)) {
         // The eye vector only matters for the specular term.
         Vec3<Dir> view{};
