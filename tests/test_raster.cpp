@@ -122,6 +122,29 @@ TEST(Raster, DegenerateAndExtremeTrianglesAreSafe) {
     for (int x : c.count) EXPECT_LE(x, 2);
 }
 
+// The walk without any plane (flat shading without a depth buffer: one row at a time, no area test) covers
+// exactly the pixels of the general walk, for random triangles, collinear ones among them.
+TEST(Raster, PlanelessWalkCoversTheSamePixels) {
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<std::int32_t> coord(-300, 64 * 16 + 300), step(-40, 40);
+    const RasterWindow win{64, 0, 64};
+    int drawn = 0;
+    for (int i = 0; i < 20000; ++i) {
+        ScreenVertex v[3] = {sv(coord(rng), coord(rng)), sv(coord(rng), coord(rng)), sv(coord(rng), coord(rng))};
+        if (i % 4 == 0) {  // on one line: v2 = v0 + k·(d), v1 = v0 + d
+            const std::int32_t dx = step(rng), dy = step(rng), k = step(rng) / 8;
+            v[1] = sv(v[0].x + dx, v[0].y + dy);
+            v[2] = sv(v[0].x + k * dx, v[0].y + k * dy);
+        }
+        std::vector<int> general(64 * 64, 0), planeless(64 * 64, 0);
+        rasterize<0, true>(v, nullptr, win, nullptr, [&](const Fragment& f) { ++general[static_cast<std::size_t>(f.y * 64 + f.x)]; });
+        rasterize<0, false, true, false>(v, nullptr, win, nullptr, [&](const Fragment& f) { ++planeless[static_cast<std::size_t>(f.y * 64 + f.x)]; });
+        ASSERT_EQ(general, planeless) << "triangle " << i;
+        drawn += std::count(general.begin(), general.end(), 1) > 0;
+    }
+    EXPECT_GT(drawn, 5000);
+}
+
 // Through the whole geometry stage: triangles crossing the near plane, far off screen, behind the camera,
 // huge; nothing overflows and two runs give the same image.
 TEST(Raster, GeometryStageHandlesExtremeTriangles) {

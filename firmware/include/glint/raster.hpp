@@ -352,7 +352,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     const int row_end = last;
 
     // The walk is relative to the pixel at the bounding box's top-left corner (ox, oy): small numbers.
-    const std::int64_t ox = box.minx >> 4, oy = box.miny >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
+    const std::int32_t ox = box.minx >> 4, oy = box.miny >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
     // (Points, not ScreenVertex: no default member initialisers, so not zeroed before the loop fills them.)
     EdgePoint r[3];
     for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy)};
@@ -598,7 +598,9 @@ template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typena
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                          Shade&& shade) {
     const detail::TriangleBox box = detail::measure<Wide>(v);
-    if (box.area_signed == 0) return;  // zero area
+    // Zero area draws nothing. (Nothing interpolated, as for flat shading without a depth buffer, the walk
+    // finds that out itself: the edges of three points on a line cross each row at the same column.)
+    if ((Stepped > 0 || Weights || Depth) && box.area_signed == 0) return;
     if (box.narrow) {
         detail::rasterize_in<Stepped, Weights, Depth, std::int32_t>(v, box, values, win, depth, shade);
     } else if constexpr (Wide) {

@@ -209,6 +209,10 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
     auto outside_rows = [lo, hi](std::int32_t y0, std::int32_t y1, std::int32_t y2) {
         return (y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo);
     };
+    // Inside the view volume |x_c|, |y_c| <= 8w (the guard band), so a vertex lies within [-56, 72] times the
+    // frame's width (height) in sub-pixels: 128 widths across, below 2^15 for frames up to 255 pixels, where
+    // every difference of two vertices is below 2^15 and the winding's products fit 32 bits.
+    const bool small_frame = width <= 255 && height <= 255;
     // An unclipped triangle's vertices are its corners: identity weights, set once (only w changes).
     ClipVertex unclipped[3];
     for (int k = 0; k < 3; ++k) unclipped[k].b[k] = q2_30::one();
@@ -246,12 +250,14 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
             const ScreenVertex &a = v[0]->screen, &b = v[1]->screen, &c = v[2]->screen;
             const std::int32_t ux = b.x - a.x, uy = b.y - a.y, wx = c.x - a.x, wy = c.y - a.y;  // |.| < 2^21
             // On screen every difference is within (-2^15, 2^15), and the products fit 32 bits: tested at once,
-            // as each difference plus 2^15 below 2^16 (unsigned, so negative ones fail too).
-            // (Where a 32 x 32 -> 64-bit product is one instruction, the test would cost more than it saves; and
-            // when optimising for size, the library's products alone are smaller.)
+            // as each difference plus 2^15 below 2^16 (unsigned, so negative ones fail too); in a frame of at
+            // most 255 pixels each way always (small_frame). (Where a 32 x 32 -> 64-bit product is one
+            // instruction, the test would cost more than it saves; and when optimising for size, the library's
+            // products alone are smaller, unless the frame is small.)
             constexpr std::uint32_t lim = 1u << 15;
             auto off = [](std::int32_t d) { return static_cast<std::uint32_t>(d) + lim; };
-            const bool small = !detail::has_long_multiply && !detail::optimise_size && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim;
+            const bool small = !detail::has_long_multiply &&
+                               (small_frame || (!detail::optimise_size && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim));
             const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
             if (area == 0 || (cull_backfaces && area > 0)) continue;
             if (outside_rows(a.y, b.y, c.y)) continue;  // wholly above or below the rows drawn (a band)
