@@ -88,12 +88,6 @@ struct TriangleBands {
 
 namespace detail {
 
-// An object whose triangles need their planes' normals (drawn flat, or without normals) but whose mesh has no
-// face normals.
-constexpr bool face_normals_missing(const RenderObject& obj) {
-    return (obj.shading == Shading::flat || !obj.mesh.has_normals()) && obj.mesh.face_normals == nullptr;
-}
-
 // Σ w_k · v_k for weights in q2_30 (they sum to 1), per component.
 constexpr std::int64_t blend(const q2_30 (&w)[3], std::int32_t v0, std::int32_t v1, std::int32_t v2) {
     return round_shift(mul_wide(w[0].raw, v0) + mul_wide(w[1].raw, v1) + mul_wide(w[2].raw, v2), 30);
@@ -352,12 +346,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     // cross product and a 64-bit normalisation, by for_each_screen_triangle). Without normalize_normals the
     // baker gives every mesh drawn flat its face normals, and the second way is not compiled in.
     const bool need_face = F.normalize_normals && (obj.shading == Shading::flat || !mesh.has_normals()) && mesh.face_normals == nullptr;
-    if constexpr (!F.normalize_normals) {
-        if (detail::face_normals_missing(obj)) return;  // the baker's promise broken: not drawn (rather than read through null)
-    }
     auto face_of = [&](std::uint32_t t, const Vec3<q2_30>& computed) {
-        if constexpr (!F.normalize_normals) return apply<false>(obj.normal_matrix, mesh.face_normals[t]);
-        else return mesh.face_normals != nullptr ? apply(obj.normal_matrix, mesh.face_normals[t]) : computed;
+        return mesh.face_normals != nullptr ? apply<F.normalize_normals>(obj.normal_matrix, mesh.face_normals[t]) : computed;
     };
     // Normals the renderer transformed (or formed) are unit already, as illuminate() would check (is_unit);
     // without normalize_normals it need not (the baker checked).
