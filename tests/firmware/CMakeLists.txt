@@ -28,11 +28,9 @@ set(minimal_absent "_data::table_n" "glint::attenuation\\(" "glint::detail::spot
 set(full_present "_data::table_n32" "_data::table_n100" "_data::table_n12" "glint::attenuation\\(" "glint::detail::spot_factor"
     "glint::reflect" "rasterize_in<0, true")
 
-# Asserted sizes of glint's code (.text): the full scene meets its 12 KB target; the minimal one does not
-# meet 2 KB yet, and is held to the best reached so far (README, issue 4): 2992 B on Cortex-M0+ once flat
-# shading takes baked face normals and the baker proves no normal needs normalising (the image's main
-# counted as glint's code, since the renderer may be inlined into it).
-set(max_code_firmware_minimal 3072)
+# Asserted sizes of glint's code (.text), the issue's targets: the full scene within 12 KB, the minimal one
+# within 2 KB (the image's main counted as glint's code, since the renderer may be inlined into it).
+set(max_code_firmware_minimal 2048)
 set(max_code_firmware_full 12288)
 foreach(cpu cortex-m0plus cortex-m3)
   set(dir ${CMAKE_CURRENT_BINARY_DIR}/${cpu})

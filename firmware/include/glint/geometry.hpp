@@ -63,9 +63,13 @@ inline constexpr std::int64_t guard_band = 8;
 constexpr std::int64_t view_depth(const Vec3<q16_16>& v) { return -std::int64_t{v.z.raw}; }
 constexpr std::int64_t clip_w(const Projection& p, const Vec3<q16_16>& v) { return p.perspective ? view_depth(v) : std::int64_t{1} << 16; }
 
+namespace detail {
+// round(a · b / 2^16), exact (one function of its own at -Os: both clip-space coordinates call it).
+GLINT_INLINE_UNLESS_SIZE constexpr std::int64_t mul_q16(std::int32_t a, std::int32_t b) { return round_shift(mul_wide(a, b), 16); }
+}  // namespace detail
+
 constexpr ClipPoint clip_point(const Projection& p, const Vec3<q16_16>& v) {
-    return {detail::round_shift(detail::mul_wide(p.sx.raw, v.x.raw), 16), detail::round_shift(detail::mul_wide(p.sy.raw, v.y.raw), 16),
-            clip_w(p, v), view_depth(v)};
+    return {detail::mul_q16(p.sx.raw, v.x.raw), detail::mul_q16(p.sy.raw, v.y.raw), clip_w(p, v), view_depth(v)};
 }
 
 constexpr ClipVertex to_clip(const Projection& p, const Vec3<q16_16>& v, int corner) {

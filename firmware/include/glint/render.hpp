@@ -372,7 +372,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
         const int band = target.row_begin;
         if constexpr (F.flat) {
             if (obj.shading == Shading::flat) {
-                if (t != shaded) {  // the model once per source triangle, at its centroid
+                if (!F.clipping || t != shaded) {  // the model once per source triangle, at its centroid (without
+                                                    // clipping, each is one screen triangle: nothing kept across them)
                     shaded = t;
                     // Only positional lights and highlights look at the point (the 64-bit divisions are
                     // library calls, which the compiler would not drop).
@@ -400,7 +401,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             }
         }
         if constexpr (F.gouraud || F.phong) {
-            if (t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
+            if (!F.clipping || t != shaded) {  // shading inputs at the source triangle's corners, once per source triangle
                 shaded = t;
                 if (F.gouraud && per_vertex) {
                     // The model at each vertex once per frame, when a triangle drawn first needs it: vertices of
