@@ -200,8 +200,9 @@ constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
     b.miny = min3(v[0].y, v[1].y, v[2].y);
     b.maxy = max3(v[0].y, v[1].y, v[2].y);
     constexpr std::uint32_t lim = (1u << 14) - 32;
-    // (|x|, |y| < 2^21: the differences fit 32 bits.)
-    b.narrow = static_cast<std::uint32_t>(b.maxx - b.minx) < lim && static_cast<std::uint32_t>(b.maxy - b.miny) < lim;
+    // (Unsigned differences: exact for max >= min, whatever the coordinates.)
+    b.narrow = static_cast<std::uint32_t>(b.maxx) - static_cast<std::uint32_t>(b.minx) < lim &&
+               static_cast<std::uint32_t>(b.maxy) - static_cast<std::uint32_t>(b.miny) < lim;
     const std::int64_t ux = std::int64_t{v[1].x} - v[0].x, uy = std::int64_t{v[1].y} - v[0].y;
     const std::int64_t wx = std::int64_t{v[2].x} - v[0].x, wy = std::int64_t{v[2].y} - v[0].y;
     if (b.narrow) {  // differences below 2^14: 32-bit products (on ARMv6-M no library call)
@@ -355,7 +356,9 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     const std::int32_t ox = box.minx >> 4, oy = box.miny >> 4;  // floor: whole pixels, so pixel centres stay at 8 mod 16
     // (Points, not ScreenVertex: no default member initialisers, so not zeroed before the loop fills them.)
     EdgePoint r[3];
-    for (int k = 0; k < 3; ++k) r[k] = {static_cast<std::int32_t>(v[k].x - 16 * ox), static_cast<std::int32_t>(v[k].y - 16 * oy)};
+    // (In I: the narrow walk's differences are below 2^14, the wide walk's are formed in 64 bits.)
+    auto rel = [](std::int32_t c, std::int32_t o) { return static_cast<std::int32_t>(static_cast<I>(c) - 16 * static_cast<I>(o)); };
+    for (int k = 0; k < 3; ++k) r[k] = {rel(v[k].x, ox), rel(v[k].y, oy)};
     // Sorted by y (stable on ties, which only decides which horizontal edge is skipped).
     const EdgePoint *pt = &r[0], *pm = &r[1], *pb = &r[2];
     if (pm->y < pt->y) { const EdgePoint* t = pt; pt = pm; pm = t; }
