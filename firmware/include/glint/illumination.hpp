@@ -238,7 +238,7 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
     }
     if constexpr (std::is_same_v<Dir, q2_30> && !F.specular() && !F.point_lights && !F.spot_lights) {
         // Directional lights and no highlight: the terms below with x^n = 0 and a scale of 1, written on the raw
-        // integers with the same roundings (test_illumination checks both give the same colours), which GCC
+        // integers with the same roundings (test_features checks both give the same colours), which GCC
         // compiles to far less code than the general form with those constants folded in.
         std::uint32_t a[3];
 #pragma GCC unroll 3

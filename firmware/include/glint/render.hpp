@@ -344,7 +344,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     // The normal of a triangle's plane (flat shading, and meshes without normals): the mesh's face normal
     // when it has them (one product by the normal matrix), else formed from the view-space positions (a
     // cross product and a 64-bit normalisation, by for_each_screen_triangle). Without normalize_normals the
-    // baker gives every mesh drawn flat its face normals, and the second way is not compiled in.
+    // baker gives every mesh drawn flat its face normals, and the second way is not compiled in (a mesh
+    // drawn flat without them would then be lit by the ambient term alone).
     const bool need_face = F.normalize_normals && (obj.shading == Shading::flat || !mesh.has_normals()) && mesh.face_normals == nullptr;
     auto face_of = [&](std::uint32_t t, const Vec3<q2_30>& computed) {
         return mesh.face_normals != nullptr ? apply<F.normalize_normals>(obj.normal_matrix, mesh.face_normals[t]) : computed;
