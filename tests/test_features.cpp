@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -70,6 +71,22 @@ Rgb565Difference difference(const std::vector<std::uint8_t>& x, const std::vecto
     return d;
 }
 
+// Each scene drawn two ways: within one RGB565 level everywhere, and not the same image (else what is compared
+// would not differ at all). Prints how many pixels differ.
+template <typename A, typename B>
+void expect_close_but_different(std::initializer_list<const char*> files, A&& a, B&& b, const char* same_everywhere) {
+    std::size_t differ_anywhere = 0;
+    for (const char* file : files) {
+        const std::vector<std::uint8_t> x = a(file), y = b(file);
+        ASSERT_EQ(x.size(), y.size());
+        const Rgb565Difference d = difference(x, y);
+        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, d.pixels, x.size() / 2, d.max_level);
+        EXPECT_LE(d.max_level, 1) << file;
+        differ_anywhere += d.pixels;
+    }
+    EXPECT_GT(differ_anywhere, 0u) << same_everywhere;
+}
+
 }  // namespace
 
 TEST(Features, SpecialisedRendererDrawsTheSamePixels) {
@@ -90,32 +107,20 @@ TEST(Features, SpecialisedRendererDrawsTheSamePixels) {
 // the switch would not switch.
 TEST(Features, DirectionalPhongPathAgreesWithTheGeneralOne) {
     constexpr Features general{.phong_directional = false};
-    std::size_t differ_anywhere = 0;
-    for (const char* file : {"standard_specular.toml", "coarse_highlight.toml", "exponents.toml"}) {
-        const auto fast = draw<all_features>(file, sim::Shading::phong), slow = draw<general>(file, sim::Shading::phong);
-        ASSERT_EQ(fast.size(), slow.size());
-        const Rgb565Difference d = difference(fast, slow);
-        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, d.pixels, fast.size() / 2, d.max_level);
-        EXPECT_LE(d.max_level, 1) << file;
-        differ_anywhere += d.pixels;
-    }
-    EXPECT_GT(differ_anywhere, 0u) << "the two paths drew the same pixels everywhere: is the switch still switching?";
+    expect_close_but_different({"standard_specular.toml", "coarse_highlight.toml", "exponents.toml"},
+                               [](const char* f) { return draw<all_features>(f, sim::Shading::phong); },
+                               [](const char* f) { return draw<general>(f, sim::Shading::phong); },
+                               "the two paths drew the same pixels everywhere: is the switch still switching?");
 }
 
 // Flat shading with the mesh's face normals (through the normal matrix) against the normals formed from the
 // view-space positions: the same planes, rounded differently, so within one RGB565 level; and not the same
 // image, or the face normals would not be used.
 TEST(Features, FaceNormalsAgreeWithThePlanesOfTheTransformedPositions) {
-    std::size_t differ_anywhere = 0;
-    for (const char* file : {"standard.toml", "light_point.toml", "teapot.toml"}) {
-        const auto baked = draw<all_features>(file, sim::Shading::flat), formed = draw<all_features>(file, sim::Shading::flat, false);
-        ASSERT_EQ(baked.size(), formed.size());
-        const Rgb565Difference d = difference(baked, formed);
-        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, d.pixels, baked.size() / 2, d.max_level);
-        EXPECT_LE(d.max_level, 1) << file;
-        differ_anywhere += d.pixels;
-    }
-    EXPECT_GT(differ_anywhere, 0u) << "face normals or not, the same pixels everywhere: are they used?";
+    expect_close_but_different({"standard.toml", "light_point.toml", "teapot.toml"},
+                               [](const char* f) { return draw<all_features>(f, sim::Shading::flat); },
+                               [](const char* f) { return draw<all_features>(f, sim::Shading::flat, false); },
+                               "face normals or not, the same pixels everywhere: are they used?");
 }
 
 // illuminate() under directional lights without a highlight has its own form on the raw integers
