@@ -29,7 +29,7 @@ struct Features {
                                       // the baker found none in any pose, and one that would be is not drawn
     bool normalize_normals = true;    // normals made unit again where a normal matrix changed their length (one
                                       // that scales unevenly); off: the baker found every normal the renderer
-                                      // transforms unit after it in every pose (transform.hpp is_unit), and
+                                      // transforms unit after it in every pose (vec3.hpp is_unit), and
                                       // every mesh drawn flat carries face normals: no normalisation code
     bool phong_directional = true;    // Phong shading's own path when every light is directional (render.hpp);
                                       // off: every Phong pixel goes through illuminate() with exact weights.

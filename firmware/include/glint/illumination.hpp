@@ -219,7 +219,7 @@ struct DirectionalPhong {
 
 // Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
 // (features.hpp); Dir and MaxLights are deduced.
-// UnitNormal: the caller knows s.normal is unit (transform.hpp's is_unit), and no normalisation is compiled in.
+// UnitNormal: the caller knows s.normal is unit (is_unit, vec3.hpp), and no normalisation is compiled in.
 template <Features F = all_features, bool UnitNormal = false, typename Dir, int MaxLights>
 constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
                                 const LightSet<MaxLights>& lights) {
@@ -229,12 +229,10 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
     for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
 
     // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
-    // used as they are: |N|^2 within 2^-(F-4) of 1 costs one dot product instead of a normalisation.
+    // used as they are (is_unit: one dot product instead of a normalisation).
     Vec3<Dir> n = s.normal;
     if constexpr (!UnitNormal) {
-        const Dir n2 = dot(s.normal, s.normal);
-        constexpr std::int32_t one = std::int32_t{1} << Dir::frac_bits, tol = std::int32_t{1} << 4;
-        if (!(n2.raw > one - tol && n2.raw < one + tol)) n = normalize(s.normal);
+        if (!is_unit(s.normal)) n = normalize(s.normal);
     }
     if constexpr (std::is_same_v<Dir, q2_30> && !F.specular() && !F.point_lights && !F.spot_lights) {
         // Directional lights and no highlight: the terms below with x^n = 0 and a scale of 1, written on the raw

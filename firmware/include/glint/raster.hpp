@@ -461,6 +461,26 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     EdgeWalker<I>&long_edge = long_left ? lw : rw, &short_edge = long_left ? rw : lw;
     long_edge.start(top, bot, y, ox_i);
     short_edge.start(short_top, short_bottom, y, ox_i);
+    if constexpr (N == 0 && !Weights) {
+        // Nothing interpolated (flat shading without a depth buffer): the chunks below exist for the planes'
+        // exact values, so here simply one row after the other, both edges stepped per row. Same spans.
+        for (; row < row_end; ++row) {
+            if (upper && y >= mid.y) {
+                short_edge.start(mid, bot, y, ox_i);
+                upper = false;
+            }
+            const I c0 = lw.q < 0 ? 0 : lw.q, c1 = rw.q > static_cast<I>(win.width) ? static_cast<I>(win.width) : rw.q;
+            if (c0 < c1) {
+                const std::uint32_t none[1] = {0};
+                draw_span<Stepped, Depth, Weights, false>(none, none, row, static_cast<int>(c0), static_cast<int>(c1), nullptr, I{0}, I{0}, I{0}, I{0},
+                                                          inv_area, shade);
+            }
+            lw.next();
+            rw.next();
+            y = static_cast<I>(y + 16);
+        }
+        return;
+    }
 
     // The values along a column o: the window's column 0 where the box starts left of it (clamped to the
     // box, which keeps the narrow walk's products in 32 bits), else the box's first column. A span starts
@@ -483,26 +503,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // Edges cross the rows within the box: only a box reaching past the window's sides needs its spans
     // clamped to it.
     const bool clamp_columns = box.minx < 0 || box.maxx > 16 * std::int64_t{win.width};
-    if constexpr (N == 0 && !Weights) {
-        // Nothing interpolated (flat shading without a depth buffer): the chunks below exist for the planes'
-        // exact values, so here simply one row after the other, both edges stepped per row. Same spans.
-        for (; row < row_end; ++row) {
-            if (upper && y >= mid.y) {
-                short_edge.start(mid, bot, y, ox_i);
-                upper = false;
-            }
-            const I c0 = lw.q < 0 ? 0 : lw.q, c1 = rw.q > static_cast<I>(win.width) ? static_cast<I>(win.width) : rw.q;
-            if (c0 < c1) {
-                const std::uint32_t none[1] = {0};
-                draw_span<Stepped, Depth, Weights, false>(none, none, row, static_cast<int>(c0), static_cast<int>(c1), nullptr, I{0}, I{0}, I{0}, I{0},
-                                                          inv_area, shade);
-            }
-            lw.next();
-            rw.next();
-            y = static_cast<I>(y + 16);
-        }
-        return;
-    }
     // The rows go in chunks that end at the next multiple of anchor_rows: first the edges are walked for
     // the chunk's rows (their spans noted), one edge after the other, then the spans are drawn. Each part
     // keeps its own state in registers, which one loop doing all could not.

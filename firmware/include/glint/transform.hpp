@@ -55,13 +55,6 @@ constexpr Vec3<q2_30> rotate(const NormalMatrix& a, const Vec3<q2_30>& n) {
 }
 }  // namespace detail
 
-// Unit length as the renderer takes it: |n|^2 within 2^-26 of 1 (a rotation keeps unit normals unit to a
-// few 2^-30), checked by one dot product instead of a normalisation.
-constexpr bool is_unit(const Vec3<q2_30>& n) {
-    const std::int32_t n2 = dot(n, n).raw, one = std::int32_t{1} << 30;
-    return n2 > one - 16 && n2 < one + 16;
-}
-
 // Direction of the transformed normal (unit length; zero for the zero normal). Renormalize = false: the
 // caller knows the result is unit (is_unit) already, and no normalisation is compiled in.
 template <bool Renormalize = true>

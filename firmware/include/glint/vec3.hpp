@@ -46,6 +46,14 @@ constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) {
     return T::from_raw(detail::saturate<typename T::rep>(detail::round_shift(s, T::frac_bits - 2)));
 }
 
+// Unit length as glint takes it: |n|^2 within 16 raw units of 1 (2^-26 in q2_30; a rotation keeps unit
+// normals unit to a few 2^-30), one dot product instead of a normalisation.
+template <typename T>
+constexpr bool is_unit(const Vec3<T>& n) {
+    const std::int32_t n2 = dot(n, n).raw, one = std::int32_t{1} << T::frac_bits;
+    return n2 > one - 16 && n2 < one + 16;
+}
+
 // Each component times a scalar of the same format, rounded and saturated.
 template <typename T>
 constexpr Vec3<T> scale(const Vec3<T>& v, T k) { return {v.x * k, v.y * k, v.z * k}; }
