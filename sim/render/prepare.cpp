@@ -187,26 +187,23 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
 
         MeshView view{o.positions.data(), static_cast<std::uint16_t>(o.positions.size()), o.index.data(),
                       static_cast<std::uint16_t>(corners / 3), 0, nullptr, nullptr};
+        // Each triangle's plane (flat shading's normal; what a baked image carries): estimate_normals forms
+        // them on its way, else they are formed here.
+        o.face_normals.resize(corners / 3);
         if (desc.use_mesh_normals && !mesh.normals.empty()) {
             for (std::size_t c = 0; c < corners; ++c)
                 o.corner_normals[c] = vec<q2_30>(scene, normalized(mesh.normals[o.index[c]]), name + " normal");
+            for (std::uint32_t t = 0; t < corners / 3; ++t)
+                o.face_normals[t] = glint::detail::face_normal(view.corner_position(t, 0), view.corner_position(t, 1), view.corner_position(t, 2));
         } else {
             std::vector<std::uint32_t> offsets(o.positions.size() + 1), weights(corners);
             std::vector<std::uint16_t> faces(corners);
-            std::vector<Vec3<q2_30>> face_normals(corners / 3);
             const NormalWeighting w = desc.normals == NormalMode::area ? NormalWeighting::area
                                     : desc.normals == NormalMode::face ? NormalWeighting::face
                                                                        : NormalWeighting::angle;
             estimate_normals(view, w, fit<q2_30>(scene, std::cos(rad(desc.crease)), name + ".crease"),
-                             {offsets.data(), faces.data(), face_normals.data(), weights.data()}, o.corner_normals.data());
+                             {offsets.data(), faces.data(), o.face_normals.data(), weights.data()}, o.corner_normals.data());
         }
-
-        // Each triangle's plane, once (flat shading's normal; what a baked image carries).
-        o.face_normals.resize(corners / 3);
-        for (std::size_t t = 0; t < corners / 3; ++t)
-            o.face_normals[t] = glint::detail::face_normal(view.corner_position(static_cast<std::uint32_t>(t), 0),
-                                                           view.corner_position(static_cast<std::uint32_t>(t), 1),
-                                                           view.corner_position(static_cast<std::uint32_t>(t), 2));
 
         // Smooth meshes have one normal per vertex: keep them per vertex (Gouraud then shades per vertex).
         {

@@ -32,7 +32,7 @@ enum class NormalWeighting : std::uint8_t { angle, area, face };
 struct NormalScratch {
     std::uint32_t* offsets = nullptr;      // vertex_count + 1
     std::uint16_t* faces = nullptr;        // 3 · triangle_count
-    Vec3<q2_30>* face_normals = nullptr;   // triangle_count
+    Vec3<q2_30>* face_normals = nullptr;   // triangle_count; left holding each face normal (detail::face_normal)
     std::uint32_t* corner_weight = nullptr;  // 3 · triangle_count: weight of face t at its corner k
 };
 
