@@ -25,6 +25,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "glint/color.hpp"
 #include "glint/features.hpp"
@@ -124,28 +125,35 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 
 // The model under directional lights and Phong's specular term, for Phong shading: per pixel, from the
 // interpolated normal n (q2_30 raw, any length) and the view-space position p (raw, any fixed scale with
-// |p| < 2^31 per component: only the direction to the eye is used). Each vector is scaled by a power of two
-// into [1, 2) · 2^30 in length (exact shifts), so one inverse root (two Newton steps, 2^-25) and three
-// products make it a unit vector; then N·L, and R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V)
-// without forming R. Colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits), and each
-// channel is ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 41 fraction bits, rounded once to u1_15 and saturated at
-// 1 (illuminate() rounds each product: the two differ by rounding only). A normal shorter than 2^-16 has no
-// direction (the rounding residue of normals that cancel): the ambient term alone, as for the zero normal.
+// |p| < 2^31 per component: only the direction to the eye is used). Written for cores whose multiply gives
+// the high word of a 32 x 32-bit product in one instruction (Cortex-M3's SMULL/UMULL):
+//   - each vector is scaled by a power of two to a length in [1, 2) · 2^30 (exact shifts) and its inverse
+//     length taken once (rsqrt31: table seed, two Newton steps on high words);
+//   - no unit vector is formed: the cosines are scalars, the high words of dot products with the scaled
+//     vector times its inverse length: N·L (27 fraction bits), N·V and L·V (26), and
+//     R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V) without forming R;
+//   - colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits); each channel is
+//     ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 47 fraction bits (N·L and x^n as 21-bit fractions), so that
+//     the u1_15 result is the rounded high word, saturated at 1 (illuminate() rounds each product: the two
+//     differ by rounding only). Error: each high word truncates below 2^-26 of the cosines; measured
+//     against the judge in tests/test_illumination.cpp (n <= 1024).
+// A normal shorter than 2^-16 has no direction (the rounding residue of normals that cancel): the ambient
+// term alone, as for the zero normal.
 template <int MaxLights>
 struct DirectionalPhong {
-    static constexpr int colour_frac = 41;
+    static constexpr int colour_frac = 47;
     struct Term {
-        std::int32_t l[3];       // toward the light, q2_30 raw
+        std::int32_t l[3];           // toward the light, q2_30 raw
         std::uint32_t kd[3], ks[3];  // Ip·kd, Ip·ks: 26 fraction bits
     };
     Term term[static_cast<unsigned>(MaxLights)] = {};
     int count = 0;
     const PowerTable<>* shininess = nullptr;  // null: no specular term
-    std::uint64_t ambient[3] = {};            // Ia·ka, colour_frac fraction bits
+    std::uint64_t ambient[3] = {};            // Ia·ka, colour_frac fraction bits, plus the result's rounding bias
 
     constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool with_specular)
         : count(ls.count < MaxLights ? ls.count : MaxLights), shininess(with_specular && m.has_specular() ? m.shininess : nullptr) {
-        for (std::size_t c = 0; c < 3; ++c) ambient[c] = std::uint64_t{ls.ambient[c].raw} * m.ka[c].raw << (colour_frac - 26);
+        for (std::size_t c = 0; c < 3; ++c) ambient[c] = (std::uint64_t{ls.ambient[c].raw} * m.ka[c].raw << (colour_frac - 26)) + (std::uint64_t{1} << 31);
         for (int i = 0; i < count; ++i) {
             const Light& light = ls.light[static_cast<unsigned>(i)];
             Term& t = term[static_cast<unsigned>(i)];
@@ -159,58 +167,91 @@ struct DirectionalPhong {
         }
     }
 
-    // Unit vector of (x, y, z), |.| < 2^31 each and s = x² + y² + z² > 0, as q2_30 raw.
-    [[gnu::always_inline]] static constexpr void unit(const std::int32_t (&v)[3], std::uint64_t s, std::int32_t (&out)[3]) {
-        // s · 4^e in [2^60, 2^62): the components times 2^e then fit 32 bits.
-        const int e = (62 - bit_length(s)) >> 1;  // arithmetic: -1 when s >= 2^62
-        const std::uint64_t sn = e >= 0 ? s << (2 * e) : s >> 2;
-        const auto y = static_cast<std::int32_t>(rsqrt_1_4<30, 2>(static_cast<std::uint32_t>(sn >> 30)));  // 2^60 / |v · 2^e|
-#pragma GCC unroll 3
-        for (int k = 0; k < 3; ++k) {
-            const std::int32_t c = e < 0 ? v[k] >> 1 : static_cast<std::int32_t>(static_cast<std::uint32_t>(v[k]) << e);
-            out[k] = static_cast<std::int32_t>((mul_wide(c, y) + (std::int64_t{1} << 29)) >> 30);
-        }
+    // The high word of a 32 x 32-bit product.
+    template <typename A, typename B>
+    [[gnu::always_inline]] static constexpr auto hi(A a, B b) {
+        using R = std::conditional_t<std::is_signed_v<A> || std::is_signed_v<B>, std::int32_t, std::uint32_t>;
+        return static_cast<R>(mul_wide(a, b) >> 32);
     }
-    static constexpr std::int32_t dot30(const std::int32_t (&a)[3], const std::int32_t (&b)[3]) {
-        return static_cast<std::int32_t>((mul_wide(a[0], b[0]) + mul_wide(a[1], b[1]) + mul_wide(a[2], b[2]) + (std::int64_t{1} << 29)) >> 30);
+    // 2^31 / sqrt(m) for m = M / 2^30 in [1, 4), in (2^30, 2^31]: the 48-entry seed (relative error < 2^-7)
+    // and two Newton steps y(3 - m y²)/2, each on high words (truncations below 2^-28): below 2^-25 in all.
+    // Newton's steps approach the root from below, so the result never exceeds 2^31.
+    [[gnu::always_inline]] static constexpr std::uint32_t rsqrt31(std::uint32_t m) {
+        std::uint32_t y = std::uint32_t{rsqrt_seed.v[(m >> 26) - 16]} << 15;
+#pragma GCC unroll 2
+        for (int i = 0; i < 2; ++i) {
+            const std::uint32_t t = (3u << 28) - hi(m, hi(y, y));  // (3 - m y²) · 2^28
+            y = static_cast<std::uint32_t>(mul_wide(y, t) >> 29);
+        }
+        return y;
+    }
+    // v scaled by 2^e (exact; e = -1 halves) to a length in [2^30, 2^31), given s = |v|² in [1, 2^64); returns
+    // the inverse length as rsqrt31 does (2^31 / (|v · 2^e| / 2^30)).
+    [[gnu::always_inline]] static constexpr std::uint32_t scale(std::int32_t (&v)[3], std::uint64_t s) {
+        const int e = (62 - bit_length(s)) >> 1;  // arithmetic: -1 when s >= 2^62
+#pragma GCC unroll 3
+        for (int k = 0; k < 3; ++k) v[k] = e < 0 ? v[k] >> 1 : static_cast<std::int32_t>(static_cast<std::uint32_t>(v[k]) << e);
+        // |v|² now in [2^60, 2^62): its high word in [2^28, 2^30).
+        return rsqrt31(static_cast<std::uint32_t>(square(v) >> 32) << 2);
+    }
+    [[gnu::always_inline]] static constexpr std::uint64_t square(const std::int32_t (&v)[3]) {
+        return static_cast<std::uint64_t>(mul_wide(v[0], v[0])) + static_cast<std::uint64_t>(mul_wide(v[1], v[1])) +
+               static_cast<std::uint64_t>(mul_wide(v[2], v[2]));
+    }
+    // High word of a · b (modulo 2^64 while summing: the dot products here are below 2^62 in magnitude).
+    [[gnu::always_inline]] static constexpr std::int32_t dot_hi(const std::int32_t (&a)[3], const std::int32_t (&b)[3]) {
+        const std::uint64_t s = static_cast<std::uint64_t>(mul_wide(a[0], b[0])) + static_cast<std::uint64_t>(mul_wide(a[1], b[1])) +
+                                static_cast<std::uint64_t>(mul_wide(a[2], b[2]));
+        return static_cast<std::int32_t>(static_cast<std::uint32_t>(s >> 32));
     }
 
-    [[gnu::always_inline]] constexpr Rgb<u1_15> operator()(const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
-        std::uint64_t acc[3] = {ambient[0], ambient[1], ambient[2]};
-        auto square = [](std::int32_t c) { return static_cast<std::uint64_t>(mul_wide(c, c)); };
-        const std::uint64_t nn = square(n[0]) + square(n[1]) + square(n[2]);
+    [[gnu::always_inline]] constexpr Rgb<u1_15> operator()(const std::int32_t (&n_in)[3], const std::int32_t (&p)[3]) const {
+        // Each light's N·L and x^n (21 fraction bits; 0: the light adds nothing), then the colours.
+        std::uint32_t ndl_u[static_cast<unsigned>(MaxLights)] = {}, power[static_cast<unsigned>(MaxLights)] = {};
+        std::int32_t n[3] = {n_in[0], n_in[1], n_in[2]};
+        const std::uint64_t nn = square(n);
         if (nn >= (std::uint64_t{1} << 28)) {
-            std::int32_t nu[3], vu[3] = {0, 0, 0};
-            unit(n, nn, nu);
-            bool has_view = false;
-            std::int32_t nv = 0;
+            const std::uint32_t rn = scale(n, nn);  // |n| in [2^30, 2^31) now; rn its inverse, Q1.31
+            std::int32_t v[3] = {-p[0], -p[1], -p[2]};
+            std::int32_t rv_len = 0;  // the view's inverse length, halved (Q1.30); 0: no highlight
+            std::int32_t nv = 0;      // cos(N, V), 26 fraction bits
             if (shininess != nullptr) {
-                const std::int32_t v[3] = {-p[0], -p[1], -p[2]};
-                const std::uint64_t vv = square(v[0]) + square(v[1]) + square(v[2]);
-                has_view = vv != 0;  // zero only at the eye
-                if (has_view) {
-                    unit(v, vv, vu);
-                    nv = dot30(nu, vu);
+                const std::uint64_t vv = square(v);
+                if (vv != 0) {  // zero only at the eye
+                    const std::uint32_t r = scale(v, vv);
+                    rv_len = static_cast<std::int32_t>(r >> 1);
+                    nv = hi(dot_hi(n, v), static_cast<std::int32_t>(hi(rn, r)));  // 1 / (|n| |v|): Q2.30
                 }
             }
             for (int i = 0; i < count; ++i) {
                 const Term& t = term[static_cast<unsigned>(i)];
-                const std::int32_t ndl = dot30(nu, t.l);
-                if (ndl <= 0) continue;
-                const std::uint32_t ndl_u = convert<u1_15>(q2_30::from_raw(ndl)).raw;
-                std::uint32_t power = 0;
-                if (has_view) {
-                    const std::int64_t rv = ((mul_wide(ndl, nv) + (std::int64_t{1} << 28)) >> 29) - dot30(t.l, vu);
-                    power = (*shininess)(q2_30::from_raw(saturate<std::int32_t>(rv))).raw;
+                const std::int32_t nl = dot_hi(n, t.l);
+                if (nl <= 0) continue;
+                const std::uint32_t ndl = hi(static_cast<std::uint32_t>(nl), rn);  // cos(N, L), 27 fraction bits
+                ndl_u[static_cast<unsigned>(i)] = (ndl + 32u) >> 6;
+                if (rv_len != 0) {
+                    const std::int32_t lv = hi(dot_hi(t.l, v), rv_len);  // cos(L, V), 26 fraction bits
+                    const std::int32_t rv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 26) - lv;  // R·V, 26 bits
+                    constexpr std::int32_t one = std::int32_t{1} << 26;
+                    const std::int32_t x = rv <= 0 ? 0 : rv >= one ? one << 4 : rv << 4;  // q2_30
+                    power[static_cast<unsigned>(i)] = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
                 }
-#pragma GCC unroll 3
-                for (std::size_t c = 0; c < 3; ++c) acc[c] += mul_wide(t.kd[c], ndl_u) + mul_wide(t.ks[c], power);
             }
         }
+        // One channel at a time (one accumulator live). `ambient` carries the rounding bias of the high word:
+        // the sum saturates where it reaches 1 (2^47 plus the bias rounds to 2^15 there anyway).
         Rgb<u1_15> out{};
-        constexpr std::uint64_t one = std::uint64_t{1} << colour_frac;
-        for (std::size_t c = 0; c < 3; ++c)
-            out[c] = u1_15::from_raw(static_cast<std::uint16_t>(acc[c] >= one ? 32768u : (acc[c] + (one >> 16)) >> (colour_frac - 15)));
+#pragma GCC unroll 3
+        for (std::size_t c = 0; c < 3; ++c) {
+            std::uint64_t acc = ambient[c];
+            for (int i = 0; i < count; ++i) {
+                const Term& t = term[static_cast<unsigned>(i)];
+                acc += mul_wide(t.kd[c], ndl_u[static_cast<unsigned>(i)]);  // one multiply-accumulate each
+                acc += mul_wide(t.ks[c], power[static_cast<unsigned>(i)]);
+            }
+            const auto h = static_cast<std::uint32_t>(acc >> 32);
+            out[c] = u1_15::from_raw(static_cast<std::uint16_t>(h > 32768u ? 32768u : h));
+        }
         return out;
     }
 };
