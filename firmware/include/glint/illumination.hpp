@@ -206,8 +206,10 @@ struct DirectionalPhong {
     }
 
     [[gnu::always_inline]] constexpr Rgb<u1_15> operator()(const std::int32_t (&n_in)[3], const std::int32_t (&p)[3]) const {
-        // Each light's N·L and x^n (21 fraction bits; 0: the light adds nothing), then the colours.
-        std::uint32_t ndl_u[static_cast<unsigned>(MaxLights)] = {}, power[static_cast<unsigned>(MaxLights)] = {};
+        // Each light's N·L and x^n (21 fraction bits; 0: the light adds nothing), then the colours; entries
+        // from `terms` on are not written (nor read: a LightSet may hold many).
+        std::uint32_t ndl_u[static_cast<unsigned>(MaxLights)], power[static_cast<unsigned>(MaxLights)];
+        int terms = 0;
         std::int32_t n[3] = {n_in[0], n_in[1], n_in[2]};
         const std::uint64_t nn = square(n);
         if (nn >= (std::uint64_t{1} << 28)) {
@@ -223,19 +225,24 @@ struct DirectionalPhong {
                     nv = hi(dot_hi(n, v), static_cast<std::int32_t>(hi(rn, r)));  // 1 / (|n| |v|): Q2.30
                 }
             }
+            terms = count;
             for (int i = 0; i < count; ++i) {
                 const Term& t = term[static_cast<unsigned>(i)];
+                std::uint32_t d = 0, x_n = 0;
                 const std::int32_t nl = dot_hi(n, t.l);
-                if (nl <= 0) continue;
-                const std::uint32_t ndl = hi(static_cast<std::uint32_t>(nl), rn);  // cos(N, L), 27 fraction bits
-                ndl_u[static_cast<unsigned>(i)] = (ndl + 32u) >> 6;
-                if (rv_len != 0) {
-                    const std::int32_t lv = hi(dot_hi(t.l, v), rv_len);  // cos(L, V), 26 fraction bits
-                    const std::int32_t rv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 26) - lv;  // R·V, 26 bits
-                    constexpr std::int32_t one = std::int32_t{1} << 26;
-                    const std::int32_t x = rv <= 0 ? 0 : rv >= one ? one << 4 : rv << 4;  // q2_30
-                    power[static_cast<unsigned>(i)] = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
+                if (nl > 0) {
+                    const std::uint32_t ndl = hi(static_cast<std::uint32_t>(nl), rn);  // cos(N, L), 27 fraction bits
+                    d = (ndl + 32u) >> 6;
+                    if (rv_len != 0) {
+                        const std::int32_t lv = hi(dot_hi(t.l, v), rv_len);  // cos(L, V), 26 fraction bits
+                        const std::int32_t rv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 26) - lv;  // R·V, 26 bits
+                        constexpr std::int32_t one = std::int32_t{1} << 26;
+                        const std::int32_t x = rv <= 0 ? 0 : rv >= one ? one << 4 : rv << 4;  // q2_30
+                        x_n = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
+                    }
                 }
+                ndl_u[static_cast<unsigned>(i)] = d;
+                power[static_cast<unsigned>(i)] = x_n;
             }
         }
         // One channel at a time (one accumulator live). `ambient` carries the rounding bias of the high word:
@@ -244,7 +251,7 @@ struct DirectionalPhong {
 #pragma GCC unroll 3
         for (std::size_t c = 0; c < 3; ++c) {
             std::uint64_t acc = ambient[c];
-            for (int i = 0; i < count; ++i) {
+            for (int i = 0; i < terms; ++i) {
                 const Term& t = term[static_cast<unsigned>(i)];
                 acc += mul_wide(t.kd[c], ndl_u[static_cast<unsigned>(i)]);  // one multiply-accumulate each
                 acc += mul_wide(t.ks[c], power[static_cast<unsigned>(i)]);
