@@ -217,21 +217,23 @@ constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
 // (Phong's normals and positions). The plane of attribute k is base + gx·x + gy·y at pixel (x, y), with
 // `frac` fraction bits below its raw unit and the rounding bias included, in modulo-2^64 arithmetic (the
 // terms may be far larger than the sums they make inside the triangle); a value is read as the plane shifted
-// right by shift[k] (frac: the raw unit; less: that many fraction bits kept, for an attribute the caller has
+// right by shifts[k] (frac: the raw unit; less: that many fraction bits kept, for an attribute the caller has
 // scaled down). Only for narrow triangles (TriangleBox::narrow: every pixel centre within 2^14 sub-pixels
 // of vertex 0), which with attribute differences below 2^32 bounds each gradient's numerator below 2^47.
-// Along a row a Cursor takes the exact value every `anchor` columns and steps by a rounded 32-bit step in
-// between. Error: each gradient is within 2^-frac raw units per sub-pixel, so the exact values are within
-// 1 raw unit before their final rounding; each step adds at most half a unit of the value read.
-// Cost per triangle: a reciprocal and two scalings per attribute; per row a 64 x 32-bit product per
-// attribute, every 16th pixel another, and per pixel a 32-bit multiply-add per attribute.
+// Along a row the reader takes the exact values (exact()) every `anchor` columns and adds the rounded 32-bit
+// step[] per pixel in between. Error: each gradient is within 2^-frac raw units per sub-pixel, so the exact
+// values are within 1 raw unit before their final rounding; each step adds at most half a unit of the value
+// read. Cost per triangle: a reciprocal and two scalings per attribute; every `anchor` pixels two 64 x 32-bit
+// products per attribute, and per pixel a 32-bit addition per attribute.
 template <int N>
 struct AttributePlanes {
     static constexpr int frac = 15, anchor = 16;
     static constexpr std::size_t n = static_cast<std::size_t>(N);
+    // The planes are kept scaled so that every value is read as bits 16 to 47 (shift[k] folded in): one
+    // constant shift per read instead of a variable 64-bit one.
+    static constexpr int read_shift = frac + 1;
     std::uint64_t base[n] = {}, gx[n] = {}, gy[n] = {};
     std::int32_t step[n] = {};
-    int shift[n] = {};
 
     // values[k][0..2] at the vertices; shifts[k] in [0, frac + 1] (frac + 1: read halved).
     constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n]) {
@@ -244,41 +246,25 @@ struct AttributePlanes {
             // Per sub-pixel: the weights' gradients (twice the sub-triangle areas over twice the triangle's).
             const std::int64_t sx = inv.scale(sign * (d1 * dy20 - d2 * dy10), frac), sy = inv.scale(sign * (d2 * dx10 - d1 * dx20), frac);
             const auto ux = static_cast<std::uint64_t>(sx), uy = static_cast<std::uint64_t>(sy);
-            shift[k] = shifts[k];
+            const int shift = shifts[k];
             // At pixel (0, 0)'s centre (8, 8), from vertex 0; the bias rounds the value read.
-            base[k] = (static_cast<std::uint64_t>(std::int64_t{values[k][0]}) << frac) + (shift[k] > 0 ? std::uint64_t{1} << (shift[k] - 1) : 0) +
-                      ux * static_cast<std::uint64_t>(8 - std::int64_t{v[0].x}) + uy * static_cast<std::uint64_t>(8 - std::int64_t{v[0].y});
-            gx[k] = ux << 4;
-            gy[k] = uy << 4;
+            const std::uint64_t b = (static_cast<std::uint64_t>(std::int64_t{values[k][0]}) << frac) + (shift > 0 ? std::uint64_t{1} << (shift - 1) : 0) +
+                                    ux * static_cast<std::uint64_t>(8 - std::int64_t{v[0].x}) + uy * static_cast<std::uint64_t>(8 - std::int64_t{v[0].y});
             // Modulo 2^32, as the values read: those inside the triangle are in range.
-            step[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(round_shift(static_cast<std::int64_t>(gx[k]), shift[k]))));
+            step[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(round_shift(static_cast<std::int64_t>(ux << 4), shift))));
+            // Scaled by 2^(read_shift - shift), modulo 2^64: bits shift.. of the sum become bits 16.. .
+            const int up = read_shift - shift;
+            base[k] = b << up;
+            gx[k] = ux << (4 + up);
+            gy[k] = uy << (4 + up);
         }
     }
 
-    struct Cursor {
-        int y = -1, x = 0, anchor_x = 0;
-        std::uint64_t row[n];
-        std::int32_t value[n];  // at (x, y)
-    };
-    // Moves the cursor to pixel (x, y): to the right along its row, or anywhere else (then exactly).
-    constexpr void seek(Cursor& c, int x, int y) const {
-        if (y != c.y || x - c.anchor_x >= anchor) {
-            if (y != c.y) {
-                c.y = y;
+    // The exact values at pixel (x, y).
+    [[gnu::always_inline]] constexpr void exact(int x, int y, std::int32_t (&out)[n]) const {
 #pragma GCC unroll 8
-                for (std::size_t k = 0; k < n; ++k) c.row[k] = base[k] + gy[k] * static_cast<std::uint32_t>(y);
-            }
-            c.anchor_x = x;
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < n; ++k)
-                c.value[k] = static_cast<std::int32_t>(static_cast<std::int64_t>(c.row[k] + gx[k] * static_cast<std::uint32_t>(x)) >> shift[k]);
-        } else {
-            const auto d = static_cast<std::uint32_t>(x - c.x);
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < n; ++k)
-                c.value[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(c.value[k]) + static_cast<std::uint32_t>(step[k]) * d);
-        }
-        c.x = x;
+        for (std::size_t k = 0; k < n; ++k)
+            out[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>((base[k] + gy[k] * static_cast<std::uint32_t>(y) + gx[k] * static_cast<std::uint32_t>(x)) >> read_shift));
     }
 };
 

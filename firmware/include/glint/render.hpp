@@ -148,6 +148,55 @@ struct GouraudSpans {
     }
 };
 
+// Phong's pixels under directional lights: the normal and the position from exact planes (raster.hpp's
+// AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
+// the model by DirectionalPhong. The rasterizer hands over whole spans (span()); the walk and the model are
+// functions of their own (the model needs every register, the walk keeps its six values and the depth in
+// its own): on Cortex-M3 that is 8 % fewer instructions than a fragment at a time, and 10 % fewer than both
+// inlined.
+template <typename Format, bool Depth, int MaxLights>
+struct PhongSpans {
+    using Planes = AttributePlanes<6>;
+    static constexpr std::size_t M = plane_array<0, Depth>;
+    const Planes& planes;
+    const DirectionalPhong<MaxLights>& model;
+    FrameView<Format> frame;
+    int band;
+    template <bool Test>
+    [[gnu::noinline]] constexpr bool span(int row, int c0, int c1, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] const std::uint32_t (&start)[M],
+                        [[maybe_unused]] const std::uint32_t (&step)[M]) const {
+        std::uint8_t* p = frame.at(c0, row - band);
+        [[maybe_unused]] std::uint32_t zacc = Depth ? start[0] : 0;
+        for (int c = c0; c < c1;) {
+            std::int32_t v[6];
+            planes.exact(c, row, v);
+            const int end = c1 - c > Planes::anchor ? c + Planes::anchor : c1;
+            for (; c < end; ++c, p += Format::bytes) {
+                bool draw = true;
+                if constexpr (Test) {
+                    const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);  // rounding bias included
+                    zacc += step[0];
+                    draw = z16 < *z;
+                    if (draw) *z = z16;
+                    ++z;
+                }
+                if (draw) {
+                    const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
+                    pixel(p, n, q);
+                }
+#pragma GCC unroll 6
+                for (std::size_t k = 0; k < 6; ++k) v[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(v[k]) + static_cast<std::uint32_t>(planes.step[k]));
+            }
+        }
+        return true;
+    }
+    // A function of its own: the model needs every register, the span's walk keeps its own.
+    [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
+        Format::store(p, model(n, q));
+    }
+    constexpr void operator()(const BasicFragment<0>&) const {}  // never called: span() walks every span
+};
+
 template <typename T>
 constexpr T blend_fixed(const q2_30 (&w)[3], T a, T b, T c) {
     return T::from_raw(saturate<typename T::rep>(blend(w, a.raw, b.raw, c.raw)));
@@ -469,11 +518,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         const int sp_bits = 30 - detail::bit_length(static_cast<std::uint32_t>(p_max));  // >= -1
                         const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
                         const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift});
-                        auto shade = [&planes, &model, frame = target.frame, band, at = Planes::Cursor{}](const Fragment& fr) mutable {
-                            planes.seek(at, fr.x, fr.y);
-                            const std::int32_t n[3] = {at.value[0], at.value[1], at.value[2]}, p[3] = {at.value[3], at.value[4], at.value[5]};
-                            Format::store(frame.at(fr.x, fr.y - band), model(n, p));
-                        };
+                        detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
                         // The box is measured already (and narrow, with an area): the 32-bit walk directly.
                         detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, box, nullptr, window, depth, shade);
                         return;
