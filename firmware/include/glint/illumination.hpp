@@ -130,8 +130,10 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 //   - each vector is scaled by a power of two to a length in [1, 2) · 2^30 (exact shifts) and its inverse
 //     length taken once (rsqrt31: table seed, two Newton steps on high words);
 //   - no unit vector is formed: the cosines are scalars, the high words of dot products with the scaled
-//     vector times its inverse length: N·L (27 fraction bits), N·V and L·V (26), and
-//     R·V = 2(N·L)(N·V) - L·V, which is dot(reflect(N, L), V) without forming R;
+//     vectors times their inverse lengths: N·L (27 fraction bits) and R·V = 2(N·L)(N·V) - L·V (26), which is
+//     dot(reflect(N, L), V) without forming R. R·V is first formed times |V| (its sign is known without the
+//     view's inverse root, which only a light with a positive R·V then takes: a quarter fewer roots on the
+//     standard scene);
 //   - colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits); each channel is
 //     ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 47 fraction bits (N·L and x^n as 21-bit fractions), so that
 //     the u1_15 result is the rounded high word, saturated at 1 (illuminate() rounds each product: the two
@@ -186,13 +188,13 @@ struct DirectionalPhong {
         return y;
     }
     // v scaled by 2^e (exact; e = -1 halves) to a length in [2^30, 2^31), given s = |v|² in [1, 2^64); returns
-    // the inverse length as rsqrt31 does (2^31 / (|v · 2^e| / 2^30)).
+    // |v · 2^e|² / 2^30 in [2^30, 2^32), rsqrt31's argument.
     [[gnu::always_inline]] static constexpr std::uint32_t scale(std::int32_t (&v)[3], std::uint64_t s) {
         const int e = (62 - bit_length(s)) >> 1;  // arithmetic: -1 when s >= 2^62
 #pragma GCC unroll 3
         for (int k = 0; k < 3; ++k) v[k] = e < 0 ? v[k] >> 1 : static_cast<std::int32_t>(static_cast<std::uint32_t>(v[k]) << e);
         // |v|² now in [2^60, 2^62): its high word in [2^28, 2^30).
-        return rsqrt31(static_cast<std::uint32_t>(square(v) >> 32) << 2);
+        return static_cast<std::uint32_t>(square(v) >> 32) << 2;
     }
     [[gnu::always_inline]] static constexpr std::uint64_t square(const std::int32_t (&v)[3]) {
         return static_cast<std::uint64_t>(mul_wide(v[0], v[0])) + static_cast<std::uint64_t>(mul_wide(v[1], v[1])) +
@@ -213,16 +215,17 @@ struct DirectionalPhong {
         std::int32_t n[3] = {n_in[0], n_in[1], n_in[2]};
         const std::uint64_t nn = square(n);
         if (nn >= (std::uint64_t{1} << 28)) {
-            const std::uint32_t rn = scale(n, nn);  // |n| in [2^30, 2^31) now; rn its inverse, Q1.31
+            const std::uint32_t rn = rsqrt31(scale(n, nn));  // |n| in [2^30, 2^31) now; rn its inverse, Q1.31
+            // The view: scaled like n, its inverse length taken only for a light whose R·V is positive (the
+            // sign of R·V is that of s = (2(N·L)(N·V) - L·V) |V|, formed without it).
             std::int32_t v[3] = {-p[0], -p[1], -p[2]};
-            std::int32_t rv_len = 0;  // the view's inverse length, halved (Q1.30); 0: no highlight
-            std::int32_t nv = 0;      // cos(N, V), 26 fraction bits
+            std::uint32_t mv = 0, rv_len = 0;  // |v|² as rsqrt31 takes it (0: no highlight); the inverse length once formed
+            std::int32_t nv = 0;               // cos(N, V) |v| / 2^30, 26 fraction bits
             if (shininess != nullptr) {
                 const std::uint64_t vv = square(v);
                 if (vv != 0) {  // zero only at the eye
-                    const std::uint32_t r = scale(v, vv);
-                    rv_len = static_cast<std::int32_t>(r >> 1);
-                    nv = hi(dot_hi(n, v), static_cast<std::int32_t>(hi(rn, r)));  // 1 / (|n| |v|): Q2.30
+                    mv = scale(v, vv);
+                    nv = hi(dot_hi(n, v), static_cast<std::int32_t>(rn >> 1));
                 }
             }
             terms = count;
@@ -233,12 +236,16 @@ struct DirectionalPhong {
                 if (nl > 0) {
                     const std::uint32_t ndl = hi(static_cast<std::uint32_t>(nl), rn);  // cos(N, L), 27 fraction bits
                     d = (ndl + 32u) >> 6;
-                    if (rv_len != 0) {
-                        const std::int32_t lv = hi(dot_hi(t.l, v), rv_len);  // cos(L, V), 26 fraction bits
-                        const std::int32_t rv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 26) - lv;  // R·V, 26 bits
-                        constexpr std::int32_t one = std::int32_t{1} << 26;
-                        const std::int32_t x = rv <= 0 ? 0 : rv >= one ? one << 4 : rv << 4;  // q2_30
-                        x_n = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
+                    if (mv != 0) {
+                        // s = R·V |v| / 2^30, 27 fraction bits (|s| < 2^29): L·V |v| / 2^30 is half the high word.
+                        const std::int32_t sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 25) - (dot_hi(t.l, v) >> 1);
+                        if (sv > 0) {
+                            if (rv_len == 0) rv_len = rsqrt31(mv);
+                            const std::uint32_t rv = hi(static_cast<std::uint32_t>(sv), rv_len);  // R·V, 26 fraction bits
+                            constexpr std::uint32_t one = std::uint32_t{1} << 26;
+                            const std::int32_t x = static_cast<std::int32_t>(rv >= one ? one << 4 : rv << 4);  // q2_30
+                            x_n = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
+                        }
                     }
                 }
                 ndl_u[static_cast<unsigned>(i)] = d;
