@@ -132,7 +132,7 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 //   - no unit vector is formed: the cosines are scalars, the high words of dot products with the scaled
 //     vectors times their inverse lengths: N·L (27 fraction bits) and R·V = 2(N·L)(N·V) - L·V (26), which is
 //     dot(reflect(N, L), V) without forming R. R·V is first formed times |V| (its sign is known without the
-//     view's inverse root, which only a light with a positive R·V then takes: a quarter fewer roots on the
+//     view's inverse root, which only a light with a positive R·V then takes: 40 % of them left out on the
 //     standard scene);
 //   - colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits); each channel is
 //     ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 47 fraction bits (N·L and x^n as 21-bit fractions), so that
