@@ -1,9 +1,14 @@
 // The whole illumination model against the double-precision judge, over 10^6 seeded random cases.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <random>
 
+#include "glint/illumination.hpp"
 #include "glint_sim/accuracy.hpp"
+#include "glint_sim/quantize.hpp"
 #include "support/report.hpp"
 
 using namespace glint;
@@ -61,4 +66,81 @@ TEST(Illumination, FastDirectionsQ2_14) {
         std::printf("share within 1 LSB: %.5f\n", share);
         EXPECT_GE(share, n <= 32 ? 0.999 : 0.95);  // measured: 0.9996 and 0.957
     }
+}
+
+// detail::DirectionalPhong reads only the directions of n and p: scaling either by a power of two (exactly,
+// in its raw integers) leaves every colour bit for bit, across the lengths where it scales up, where it halves
+// (a normal of length 2 or more, a position past 2^31 in length) and where nothing is scaled. The position at
+// the eye has no view: the colour of the same material without its highlight. A normal below 2^-16 in length
+// has no direction: the ambient term alone.
+TEST(Illumination, DirectionalPhongDependsOnlyOnDirections) {
+    std::mt19937 rng(5);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const PowerTable<> tables[] = {sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
+    auto dir = [&](double len_lo, double len_hi, std::int32_t (&out)[3]) {
+        double x, y, z, r;
+        do {
+            x = uni(-1, 1), y = uni(-1, 1), z = uni(-1, 1);
+            r = std::sqrt(x * x + y * y + z * z);
+        } while (r < 0.2 || r > 1);
+        const double len = uni(len_lo, len_hi) / r;
+        out[0] = static_cast<std::int32_t>(std::lround(x * len)), out[1] = static_cast<std::int32_t>(std::lround(y * len));
+        out[2] = static_cast<std::int32_t>(std::lround(z * len));
+    };
+    int lit = 0;
+    for (int i = 0; i < 100000; ++i) {
+        LightSet<3> ls{};
+        ls.count = static_cast<std::uint8_t>(1 + i % 3);
+        ls.ambient = {u5_11::from_raw(300), u5_11::from_raw(200), u5_11::from_raw(100)};
+        for (int k = 0; k < ls.count; ++k) {
+            std::int32_t l[3];
+            dir(1, 1, l);  // a unit direction, q2_30 after the scaling below
+            Light& L = ls.light[static_cast<unsigned>(k)];
+            const double r = std::sqrt(double(l[0]) * l[0] + double(l[1]) * l[1] + double(l[2]) * l[2]);
+            L.direction = {q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[0] / r * (1 << 30)))),
+                           q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[1] / r * (1 << 30)))),
+                           q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[2] / r * (1 << 30))))};
+            L.intensity = {u5_11::from_raw(2048), u5_11::from_raw(1800), u5_11::from_raw(2500)};
+        }
+        Material m{};
+        m.ka = {u1_15::from_raw(20000), u1_15::from_raw(25000), u1_15::from_raw(30000)};
+        m.kd = {u1_15::from_raw(26000), u1_15::from_raw(16000), u1_15::from_raw(8000)};
+        m.ks = {u1_15::from_raw(12000), u1_15::from_raw(12000), u1_15::from_raw(12000)};
+        m.shininess = &tables[i % 2];
+        const detail::DirectionalPhong<3> model(m, ls, true);
+        // n of length 2^-15 to 1 (q2_30), scaled up to below 2^31 per component; p of length 2^4 to 2^29.
+        std::int32_t n[3], p[3];
+        dir(std::ldexp(1.0, 15), std::ldexp(1.0, 30), n);
+        dir(std::ldexp(1.0, 4), std::ldexp(1.0, 29), p);
+        auto fits = [](const std::int32_t (&v)[3], int k) {
+            for (std::int32_t c : v)
+                if (std::abs(std::int64_t{c} << k) >= (std::int64_t{1} << 31)) return false;
+            return true;
+        };
+        auto scaled = [](const std::int32_t (&v)[3], int k, std::int32_t (&out)[3]) {
+            for (int a = 0; a < 3; ++a) out[a] = static_cast<std::int32_t>(std::int64_t{v[a]} << k);
+        };
+        const Rgb<u1_15> want = model(n, p);
+        lit += want.r.raw > 4000;
+        for (int kn = 0; fits(n, kn); kn += 3)
+            for (int kp = 0; fits(p, kp); kp += 5) {
+                std::int32_t n2[3], p2[3];
+                scaled(n, kn, n2);
+                scaled(p, kp, p2);
+                const Rgb<u1_15> got = model(n2, p2);
+                ASSERT_EQ(got.r.raw, want.r.raw) << "case " << i << ", n << " << kn << ", p << " << kp;
+                ASSERT_EQ(got.g.raw, want.g.raw) << "case " << i;
+                ASSERT_EQ(got.b.raw, want.b.raw) << "case " << i;
+            }
+        const std::int32_t eye[3] = {0, 0, 0};
+        Material diffuse = m;
+        diffuse.shininess = nullptr;
+        const Rgb<u1_15> at_eye = model(n, eye), no_highlight = detail::DirectionalPhong<3>(diffuse, ls, true)(n, p);
+        ASSERT_EQ(at_eye.r.raw, no_highlight.r.raw) << "case " << i;
+        ASSERT_EQ(at_eye.b.raw, no_highlight.b.raw) << "case " << i;
+        const std::int32_t tiny[3] = {n[0] >> 17, n[1] >> 17, n[2] >> 17};  // below 2^-16 in length
+        const Rgb<u1_15> ambient = model(tiny, p);
+        ASSERT_EQ(ambient.r.raw, (300u * 20000u + 1024u) >> 11) << "case " << i;  // Ia·ka, rounded once
+    }
+    EXPECT_GT(lit, 20000);  // the cases are lit, not just ambient
 }
