@@ -21,9 +21,10 @@ using namespace glint;
 
 namespace {
 
-// face_normals = false: the meshes without their face normals (flat shading then forms them per frame).
+// face_normals = false: the meshes without their face normals (flat shading then forms them per frame);
+// with_depth = false: no depth buffer (a null one).
 template <Features F>
-std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading, bool face_normals = true) {
+std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading, bool face_normals = true, bool with_depth = true) {
     const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
     sim::RenderOptions opt;
     opt.shading = shading;
@@ -36,7 +37,8 @@ std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading, bo
         RenderObject ro = o.render_object();
         if (!face_normals) ro.mesh.face_normals = nullptr;
         render<F>(ro, ps.projection, ps.lights,
-                  RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()}, scratch.data());
+                  RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, with_depth ? depth.data() : nullptr},
+                  scratch.data());
     }
     return frame;
 }
@@ -99,6 +101,28 @@ TEST(Features, SpecialisedRendererDrawsTheSamePixels) {
     EXPECT_EQ(draw<unnormalised_gouraud>("standard.toml", sim::Shading::gouraud), draw<all_features>("standard.toml", sim::Shading::gouraud));
     EXPECT_EQ(draw<specular_phong>("standard_specular.toml", sim::Shading::phong),
               draw<all_features>("standard_specular.toml", sim::Shading::phong));
+}
+
+// One convex, back-face-culled object needs no depth test: without one compiled in, or with a null depth
+// buffer at run time, the span walks (Phong's own, Gouraud's, the rasterizer's) draw the same pixels.
+TEST(Features, WithoutADepthTestAConvexObjectIsTheSame) {
+    constexpr Features phong_no_depth = [] {
+        Features f = specular_phong;
+        f.depth_test = false;
+        return f;
+    }();
+    constexpr Features gouraud_no_depth = [] {
+        Features f = standard_gouraud;
+        f.depth_test = false;
+        return f;
+    }();
+    const auto phong = draw<specular_phong>("standard_specular.toml", sim::Shading::phong);
+    EXPECT_EQ(draw<phong_no_depth>("standard_specular.toml", sim::Shading::phong), phong);
+    EXPECT_EQ(draw<specular_phong>("standard_specular.toml", sim::Shading::phong, true, false), phong);
+    const auto gouraud = draw<standard_gouraud>("standard.toml", sim::Shading::gouraud);
+    EXPECT_EQ(draw<gouraud_no_depth>("standard.toml", sim::Shading::gouraud), gouraud);
+    EXPECT_EQ(draw<all_features>("standard.toml", sim::Shading::gouraud, true, false), gouraud);
+    EXPECT_NE(std::count(phong.begin(), phong.end(), std::uint8_t{0}), static_cast<std::ptrdiff_t>(phong.size()));  // something drawn
 }
 
 // Phong under directional lights: its own path (planes, detail::DirectionalPhong) against the general one
