@@ -72,7 +72,7 @@ TEST(Illumination, FastDirectionsQ2_14) {
 // in its raw integers) leaves every colour bit for bit, across the lengths where it scales up, where it halves
 // (a normal of length 2 or more, a position past 2^31 in length) and where nothing is scaled. The position at
 // the eye has no view: the colour of the same material without its highlight. A normal below 2^-16 in length
-// has no direction: the ambient term alone.
+// has no direction: the ambient term alone. Leaving out the view's root below the table's window changes nothing.
 TEST(Illumination, DirectionalPhongDependsOnlyOnDirections) {
     std::mt19937 rng(5);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -122,6 +122,13 @@ TEST(Illumination, DirectionalPhongDependsOnlyOnDirections) {
         };
         const Rgb<u1_15> want = model(n, p);
         lit += want.r.raw > 4000;
+        // Its test for a highlight below the table's window (no view root taken there) changes nothing.
+        detail::DirectionalPhong<3> every_root = model;
+        every_root.below = 0;
+        const Rgb<u1_15> rooted = every_root(n, p);
+        ASSERT_EQ(rooted.r.raw, want.r.raw) << "case " << i;
+        ASSERT_EQ(rooted.g.raw, want.g.raw) << "case " << i;
+        ASSERT_EQ(rooted.b.raw, want.b.raw) << "case " << i;
         for (int kn = 0; fits(n, kn); kn += 3)
             for (int kp = 0; fits(p, kp); kp += 5) {
                 std::int32_t n2[3], p2[3];

@@ -152,10 +152,21 @@ struct DirectionalPhong {
     int count = 0;
     const PowerTable<>* shininess = nullptr;  // null: no specular term
     std::uint64_t ambient[3] = {};            // Ia·ka, colour_frac fraction bits, plus the result's rounding bias
+    // Where the table gives 0: R·V (26 fraction bits) below r0 for sure, with r0 = (2^30 - (tk_end << shift)) / 16
+    // (t at or past tk_end << shift is past its window). below = r0² (1 - 2^-12) / 2^28, so that s² < below · M
+    // (s = R·V |v| as formed, M = |v|² as rsqrt31 takes it) says R·V < r0 (1 - 2^-13) without the view's root.
+    std::uint32_t below = 0;
 
     constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool with_specular)
         : count(ls.count < MaxLights ? ls.count : MaxLights), shininess(with_specular && m.has_specular() ? m.shininess : nullptr) {
         for (std::size_t c = 0; c < 3; ++c) ambient[c] = (std::uint64_t{ls.ambient[c].raw} * m.ka[c].raw << (colour_frac - 26)) + (std::uint64_t{1} << 31);
+        if (shininess != nullptr) {
+            const std::int64_t zero_from = (std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift);  // q2_30
+            if (zero_from > 0) {
+                const auto r0 = static_cast<std::uint64_t>(zero_from >> 4);
+                below = static_cast<std::uint32_t>((r0 * r0 - ((r0 * r0) >> 12)) >> 28);
+            }
+        }
         for (int i = 0; i < count; ++i) {
             const Light& light = ls.light[static_cast<unsigned>(i)];
             Term& t = term[static_cast<unsigned>(i)];
@@ -239,7 +250,7 @@ struct DirectionalPhong {
                     if (mv != 0) {
                         // s = R·V |v| / 2^30, 27 fraction bits (|s| < 2^29): L·V |v| / 2^30 is half the high word.
                         const std::int32_t sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 25) - (dot_hi(t.l, v) >> 1);
-                        if (sv > 0) {
+                        if (sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= mul_wide(below, mv)) {
                             if (rv_len == 0) rv_len = rsqrt31(mv);
                             const std::uint32_t rv = hi(static_cast<std::uint32_t>(sv), rv_len);  // R·V, 26 fraction bits
                             constexpr std::uint32_t one = std::uint32_t{1} << 26;
