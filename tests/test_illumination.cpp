@@ -1,6 +1,7 @@
 // The whole illumination model against the double-precision judge, over 10^6 seeded random cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -150,4 +151,17 @@ TEST(Illumination, DirectionalPhongDependsOnlyOnDirections) {
         ASSERT_EQ(ambient.r.raw, (300u * 20000u + 1024u) >> 11) << "case " << i;  // Ia·ka, rounded once
     }
     EXPECT_GT(lit, 20000);  // the cases are lit, not just ambient
+}
+
+// DirectionalPhong's inverse root over its whole range (every 257th argument): within the 2^-22.3 its
+// comment states, and below 2^31 (it is read as Q1.31 and halved into a signed word).
+TEST(Illumination, DirectionalPhongRootWithinItsBound) {
+    double worst = 0;
+    for (std::uint64_t m = std::uint64_t{1} << 30; m < (std::uint64_t{1} << 32); m += 257) {
+        const std::uint32_t y = detail::DirectionalPhong<1>::rsqrt31(static_cast<std::uint32_t>(m));
+        ASSERT_LT(y, 1u << 31) << m;
+        worst = std::max(worst, std::fabs(y / (2147483648.0 / std::sqrt(static_cast<double>(m) / 1073741824.0)) - 1));
+    }
+    std::printf("rsqrt31: max relative error %.3g (2^%.2f)\n", worst, std::log2(worst));
+    EXPECT_LT(worst, std::exp2(-22.3));
 }

@@ -128,7 +128,7 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 // |p| < 2^31 per component: only the direction to the eye is used). Written for cores whose multiply gives
 // the high word of a 32 x 32-bit product in one instruction (Cortex-M3's SMULL/UMULL):
 //   - each vector is scaled by a power of two to a length in [1, 2) · 2^30 (exact shifts) and its inverse
-//     length taken once (rsqrt31: table seed, two Newton steps on high words);
+//     length taken once (rsqrt31: a table seed, two Newton steps on high words, 2^-22);
 //   - no unit vector is formed: the cosines are scalars, the high words of dot products with the scaled
 //     vectors times their inverse lengths: N·L (27 fraction bits) and R·V = 2(N·L)(N·V) - L·V (26), which is
 //     dot(reflect(N, L), V) without forming R. R·V is first formed times |V| (its sign is known without the
@@ -137,7 +137,7 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 //   - colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits); each channel is
 //     ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 47 fraction bits (N·L and x^n as 21-bit fractions), so that
 //     the u1_15 result is the rounded high word, saturated at 1 (illuminate() rounds each product: the two
-//     differ by rounding only). Error: each high word truncates below 2^-26 of the cosines; measured
+//     differ by rounding only). Error: the inverse roots within 2^-22.3, each high word below 2^-26; measured
 //     against the judge in tests/test_illumination.cpp (n <= 1024).
 // A normal shorter than 2^-16 has no direction (the rounding residue of normals that cancel): the ambient
 // term alone, as for the zero normal.
@@ -186,9 +186,11 @@ struct DirectionalPhong {
         using R = std::conditional_t<std::is_signed_v<A> || std::is_signed_v<B>, std::int32_t, std::uint32_t>;
         return static_cast<R>(mul_wide(a, b) >> 32);
     }
-    // 2^31 / sqrt(m) for m = M / 2^30 in [1, 4), in (2^30, 2^31]: the 48-entry seed (relative error < 2^-7)
-    // and two Newton steps y(3 - m y²)/2, each on high words (truncations below 2^-28): below 2^-25 in all.
-    // Newton's steps approach the root from below, so the result never exceeds 2^31.
+    // 2^31 / sqrt(m) for m = M / 2^30 in [1, 4), in (2^30, 2^31): the 48-entry seed (relative error below
+    // 2^-6) and two Newton steps y(3 - m y²)/2 on high words: below 2^-22.3 (measured over m; the steps
+    // approach the root from below). Seeds interpolated between 97 points and one step reach 2^-26 but cost
+    // the Cortex-M3 1 % more per frame, and the model's error against the judge stays what the power table's
+    // interpolation makes it (test_illumination).
     [[gnu::always_inline]] static constexpr std::uint32_t rsqrt31(std::uint32_t m) {
         std::uint32_t y = std::uint32_t{rsqrt_seed.v[(m >> 26) - 16]} << 15;
 #pragma GCC unroll 2

@@ -74,7 +74,7 @@ struct DirectionAndLength {
 namespace detail {
 
 // Seed for rsqrt_1_4: 1/sqrt(m) at the centre of each of 48 sub-intervals of [1, 4) of width 1/16, as Q0.16
-// (relative error < 1/130). Computed by the compiler; 96 bytes of read-only data.
+// (relative error below 1/65, at the sub-intervals' ends). Computed by the compiler; 96 bytes of read-only data.
 struct RsqrtSeed {
     std::uint16_t v[48];
 };
@@ -86,7 +86,8 @@ consteval RsqrtSeed make_rsqrt_seed() {
 inline constexpr RsqrtSeed rsqrt_seed = make_rsqrt_seed();
 
 // 1/sqrt(m) for m in [1, 4) given as unsigned Q.F (m_raw in [2^F, 2^(F+2))); result Q.F in (0.5, 1].
-// Each Newton step squares the relative error (times 1.5): 2^-7 from the seed, 2^-13, 2^-26, then F's rounding.
+// Each Newton step squares the relative error (times 1.5): 2^-6 from the seed, 2^-11.4, 2^-22.3, 2^-44, then
+// F's rounding.
 template <int F, int Steps = (F > 15 ? 3 : 2)>
 constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     using W = std::conditional_t<(F > 15), std::uint64_t, std::uint32_t>;
@@ -99,7 +100,7 @@ constexpr std::uint32_t rsqrt_1_4(std::uint32_t m_raw) {
     for (int i = 0; i < Steps; ++i) {
         const W y2 = mul(y, y) >> F;
         const W my2 = mul(m_raw, y2) >> F;
-        const W t = (W{3} << F) - my2;  // > 0: the seed is within 1 % of the root
+        const W t = (W{3} << F) - my2;  // > 0: the seed is within 1.6 % of the root
         y = (mul(y, t) + (W{1} << F)) >> (F + 1);
     }
     return static_cast<std::uint32_t>(y);
