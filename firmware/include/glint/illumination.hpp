@@ -229,8 +229,8 @@ struct DirectionalPhong {
         const std::uint64_t nn = square(n);
         if (nn >= (std::uint64_t{1} << 28)) {
             const std::uint32_t rn = rsqrt31(scale(n, nn));  // |n| in [2^30, 2^31) now; rn its inverse, Q1.31
-            // The view: scaled like n, its inverse length taken only for a light whose R·V is positive (the
-            // sign of R·V is that of s = (2(N·L)(N·V) - L·V) |V|, formed without it).
+            // The view: scaled like n, its inverse length taken only for a light whose highlight can show
+            // (s = (2(N·L)(N·V) - L·V) |V|, formed without it, positive and not below the table's window).
             std::int32_t v[3] = {-p[0], -p[1], -p[2]};
             std::uint32_t mv = 0, rv_len = 0;  // |v|² as rsqrt31 takes it (0: no highlight); the inverse length once formed
             std::int32_t nv = 0;               // cos(N, V) |v| / 2^30, 26 fraction bits

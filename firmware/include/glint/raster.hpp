@@ -229,7 +229,7 @@ template <int N>
 struct AttributePlanes {
     static constexpr int frac = 15, anchor = 16;
     static constexpr std::size_t n = static_cast<std::size_t>(N);
-    // The planes are kept scaled so that every value is read as bits 16 to 47 (shift[k] folded in): one
+    // The planes are kept scaled so that every value is read as bits 16 to 47 (shifts[k] folded in): one
     // constant shift per read instead of a variable 64-bit one.
     static constexpr int read_shift = frac + 1;
     std::uint64_t base[n] = {}, gx[n] = {}, gy[n] = {};

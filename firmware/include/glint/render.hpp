@@ -163,8 +163,8 @@ struct PhongSpans {
     FrameView<Format> frame;
     int band;
     template <bool Test>
-    [[gnu::noinline]] constexpr bool span(int row, int c0, int c1, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] const std::uint32_t (&start)[M],
-                        [[maybe_unused]] const std::uint32_t (&step)[M]) const {
+    [[gnu::noinline]] constexpr bool span(int row, int c0, int c1, [[maybe_unused]] std::uint16_t* z,
+                                          [[maybe_unused]] const std::uint32_t (&start)[M], [[maybe_unused]] const std::uint32_t (&step)[M]) const {
         std::uint8_t* p = frame.at(c0, row - band);
         [[maybe_unused]] std::uint32_t zacc = Depth ? start[0] : 0;
         for (int c = c0; c < c1;) {
