@@ -131,9 +131,10 @@ constexpr LightTerms light_terms(const Light& light, const Vec3<q16_16>& p, cons
 //     length taken once (rsqrt31: a table seed, two Newton steps on high words, 2^-22);
 //   - no unit vector is formed: the cosines are scalars, the high words of dot products with the scaled
 //     vectors times their inverse lengths: N·L (27 fraction bits) and R·V = 2(N·L)(N·V) - L·V (26), which is
-//     dot(reflect(N, L), V) without forming R. R·V is first formed times |V| (its sign is known without the
-//     view's inverse root, which only a light with a positive R·V then takes: 40 % of them left out on the
-//     standard scene);
+//     dot(reflect(N, L), V) without forming R. R·V is first formed times |V|: its sign, and from its square
+//     whether it is surely below the power table's window (`below`), are known without the view's inverse
+//     root, which only a light whose highlight can show then takes (on the standard specular scene most
+//     pixels do without it: tests/mcu/profile.py shows the root's execution count);
 //   - colours: Ip·kd and Ip·ks are formed once per object (exact, 26 fraction bits); each channel is
 //     ambient + Σ Ip·kd·(N·L) + Ip·ks·x^n in 47 fraction bits (N·L and x^n as 21-bit fractions), so that
 //     the u1_15 result is the rounded high word, saturated at 1 (illuminate() rounds each product: the two
@@ -188,9 +189,10 @@ struct DirectionalPhong {
     }
     // 2^31 / sqrt(m) for m = M / 2^30 in [1, 4), in (2^30, 2^31): the 48-entry seed (relative error below
     // 2^-6) and two Newton steps y(3 - m y²)/2 on high words: below 2^-22.3 (measured over m; the steps
-    // approach the root from below). Seeds interpolated between 97 points and one step reach 2^-26 but cost
-    // the Cortex-M3 1 % more per frame, and the model's error against the judge stays what the power table's
-    // interpolation makes it (test_illumination).
+    // approach the root from below). rsqrt_1_4<30, 2> (vec3.hpp) is the same iteration with rounded 64-bit
+    // steps, about a dozen instructions more per root on Cortex-M3. Seeds interpolated between 97 points and
+    // one step would reach 2^-26, but cost the M3 more than the second step, and the model's error against
+    // the judge is set by the power table's interpolation anyway (test_illumination).
     [[gnu::always_inline]] static constexpr std::uint32_t rsqrt31(std::uint32_t m) {
         std::uint32_t y = std::uint32_t{rsqrt_seed.v[(m >> 26) - 16]} << 15;
 #pragma GCC unroll 2
@@ -207,17 +209,16 @@ struct DirectionalPhong {
 #pragma GCC unroll 3
         for (int k = 0; k < 3; ++k) v[k] = e < 0 ? v[k] >> 1 : static_cast<std::int32_t>(static_cast<std::uint32_t>(v[k]) << e);
         // |v|² now in [2^60, 2^62): its high word in [2^28, 2^30).
-        return static_cast<std::uint32_t>(square(v) >> 32) << 2;
+        return static_cast<std::uint32_t>(dot64(v, v) >> 32) << 2;
     }
-    [[gnu::always_inline]] static constexpr std::uint64_t square(const std::int32_t (&v)[3]) {
-        return static_cast<std::uint64_t>(mul_wide(v[0], v[0])) + static_cast<std::uint64_t>(mul_wide(v[1], v[1])) +
-               static_cast<std::uint64_t>(mul_wide(v[2], v[2]));
+    // a · b modulo 2^64 (the dot products here are below 2^62 in magnitude, squares below 2^64).
+    [[gnu::always_inline]] static constexpr std::uint64_t dot64(const std::int32_t (&a)[3], const std::int32_t (&b)[3]) {
+        return static_cast<std::uint64_t>(mul_wide(a[0], b[0])) + static_cast<std::uint64_t>(mul_wide(a[1], b[1])) +
+               static_cast<std::uint64_t>(mul_wide(a[2], b[2]));
     }
-    // High word of a · b (modulo 2^64 while summing: the dot products here are below 2^62 in magnitude).
+    // Its high word, signed.
     [[gnu::always_inline]] static constexpr std::int32_t dot_hi(const std::int32_t (&a)[3], const std::int32_t (&b)[3]) {
-        const std::uint64_t s = static_cast<std::uint64_t>(mul_wide(a[0], b[0])) + static_cast<std::uint64_t>(mul_wide(a[1], b[1])) +
-                                static_cast<std::uint64_t>(mul_wide(a[2], b[2]));
-        return static_cast<std::int32_t>(static_cast<std::uint32_t>(s >> 32));
+        return static_cast<std::int32_t>(static_cast<std::uint32_t>(dot64(a, b) >> 32));
     }
 
     [[gnu::always_inline]] constexpr Rgb<u1_15> operator()(const std::int32_t (&n_in)[3], const std::int32_t (&p)[3]) const {
@@ -226,7 +227,7 @@ struct DirectionalPhong {
         std::uint32_t ndl_u[static_cast<unsigned>(MaxLights)], power[static_cast<unsigned>(MaxLights)];
         int terms = 0;
         std::int32_t n[3] = {n_in[0], n_in[1], n_in[2]};
-        const std::uint64_t nn = square(n);
+        const std::uint64_t nn = dot64(n, n);
         if (nn >= (std::uint64_t{1} << 28)) {
             const std::uint32_t rn = rsqrt31(scale(n, nn));  // |n| in [2^30, 2^31) now; rn its inverse, Q1.31
             // The view: scaled like n, its inverse length taken only for a light whose highlight can show
@@ -235,7 +236,7 @@ struct DirectionalPhong {
             std::uint32_t mv = 0, rv_len = 0;  // |v|² as rsqrt31 takes it (0: no highlight); the inverse length once formed
             std::int32_t nv = 0;               // cos(N, V) |v| / 2^30, 26 fraction bits
             if (shininess != nullptr) {
-                const std::uint64_t vv = square(v);
+                const std::uint64_t vv = dot64(v, v);
                 if (vv != 0) {  // zero only at the eye
                     mv = scale(v, vv);
                     nv = hi(dot_hi(n, v), static_cast<std::int32_t>(rn >> 1));
@@ -252,6 +253,8 @@ struct DirectionalPhong {
                     if (mv != 0) {
                         // s = R·V |v| / 2^30, 27 fraction bits (|s| < 2^29): L·V |v| / 2^30 is half the high word.
                         const std::int32_t sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nv) >> 25) - (dot_hi(t.l, v) >> 1);
+                        // (below · mv here, not once before the loop: only a positive s needs it, and a product
+                        // kept across the loop costs Cortex-M3 registers: more instructions in bench_phong.)
                         if (sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= mul_wide(below, mv)) {
                             if (rv_len == 0) rv_len = rsqrt31(mv);
                             const std::uint32_t rv = hi(static_cast<std::uint32_t>(sv), rv_len);  // R·V, 26 fraction bits

@@ -152,8 +152,8 @@ struct GouraudSpans {
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
 // the model by DirectionalPhong. The rasterizer hands over whole spans (span()); the walk and the model are
 // functions of their own (the model needs every register, the walk keeps its six values and the depth in
-// its own): on Cortex-M3 8 % fewer instructions than a fragment callback, 13 % fewer than the model inlined
-// into the walk.
+// its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a fragment
+// callback, or than the model inlined into the walk.
 template <typename Format, bool Depth, int MaxLights>
 struct PhongSpans {
     using Planes = AttributePlanes<6>;
