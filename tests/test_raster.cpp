@@ -264,6 +264,25 @@ TEST(Raster, ReciprocalIsAccurate) {
     std::printf("reciprocal: worst |m - floor(2^63/an)| = %llu over 200000 divisors\n", static_cast<unsigned long long>(worst));
 }
 
+// scale_narrow() is scale() where the narrow walk uses it (numerators below 2^31, shifts within [1, 31]):
+// the same value, bit for bit, including the signs and the rounding of halves.
+TEST(Raster, ReciprocalScaleNarrowEqualsScale) {
+    std::mt19937_64 rng(23);
+    for (int i = 0; i < 200000; ++i) {
+        const int abits = 1 + static_cast<int>(rng() % 28);
+        const std::uint64_t a = (rng() >> (64 - abits)) | (std::uint64_t{1} << (abits - 1));
+        const detail::Reciprocal r(a);
+        // bits such that shift - bits is in [1, 31]; shift = 31 + abits.
+        const int bits = r.shift - 1 - static_cast<int>(rng() % 31);
+        const int gbits = static_cast<int>(rng() % 32);
+        auto g = static_cast<std::int32_t>(rng() >> (64 - 31)) >> (31 - gbits);
+        if (i % 3 == 0) g = -g;
+        if (i % 101 == 0) g = (i % 2 == 0) ? 0x7FFFFFFF : -0x7FFFFFFF;
+        const std::int32_t sign = (rng() & 1) != 0 ? 1 : -1;
+        ASSERT_EQ(r.scale_narrow(g, sign, bits), r.scale(std::int64_t{sign} * g, bits)) << a << " " << g << " " << bits;
+    }
+}
+
 // The depth of a vertex comes from one 32-bit division (geometry.hpp): within 4.5 of the exact
 // 65535·far·(d − near) / (d·(far − near)) (perspective) or 65535·(d − near) / (far − near) (orthographic):
 // numerator and denominator truncated to 16 bits (the denominator at least 2^15) move the ratio by at most

@@ -124,6 +124,16 @@ struct Reciprocal {
         const auto v = static_cast<std::int64_t>(r);
         return g < 0 ? -v : v;
     }
+    // scale(sign · g, bits), the same value, where |g| < 2^31 and shift - bits is within [1, 31] (the narrow
+    // walk's gradients): one 32 x 32-bit product and 32-bit shifts, where scale() cannot know that its
+    // numerator's high word is zero and its shift below 32 (on Cortex-M3 about a quarter of the instructions).
+    constexpr std::int64_t scale_narrow(std::int32_t g, std::int32_t sign, int bits) const {
+        const int s = shift - bits;
+        const std::uint64_t p = mul_wide(magnitude(g), static_cast<std::uint32_t>(m)) + (std::uint32_t{1} << (s - 1));
+        const auto lo = static_cast<std::uint32_t>(p), hi = static_cast<std::uint32_t>(p >> 32);
+        const auto v = static_cast<std::int64_t>((std::uint64_t{hi >> s} << 32) | ((lo >> s) | (hi << (32 - s))));
+        return (g < 0) != (sign < 0) ? -v : v;
+    }
 };
 
 // A sub-pixel point of the walk.
@@ -306,8 +316,13 @@ template <int Stepped, bool Depth, bool Weights, bool Test, typename I, typename
             if constexpr (Weights) {
                 // Exact at every pixel: where interpolated normals cancel (nearly opposite vertex normals) they
                 // cancel exactly, as stepped weights would not.
-                f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
-                f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
+                if constexpr (std::is_same_v<I, std::int32_t>) {  // the narrow walk: n1, n2 and the area below 2^28
+                    f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale_narrow(n1, 1, 30)));
+                    f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale_narrow(n2, 1, 30)));
+                } else {
+                    f.l1 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n1, 30)));
+                    f.l2 = q2_30::from_raw(static_cast<std::int32_t>(inv_area.scale(n2, 30)));
+                }
             }
 #pragma GCC unroll 8
             for (std::size_t k = D; k < N; ++k) f.value[k - D] = a[k];
@@ -395,10 +410,12 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         const std::int32_t e1 = (k < D ? v[1].z : values[k - D][1]) - a0, e2 = (k < D ? v[2].z : values[k - D][2]) - a0;
         std::int64_t gx, gy;
         if constexpr (planes64) {
-            // Per sub-pixel, 2^-30 raw units: |d| < 2^17 and |dx|, |dy| < 2^14, so the numerators are below
-            // 2^32 and the gradients below 2^62 (the reciprocal's range) even for a triangle of area 1.
-            const std::int64_t gxs = inv_area.scale(sign * (mul_wide(e1, static_cast<std::int32_t>(dy20)) - mul_wide(e2, static_cast<std::int32_t>(dy10))), plane_bits);
-            const std::int64_t gys = inv_area.scale(sign * (mul_wide(e2, static_cast<std::int32_t>(dx10)) - mul_wide(e1, static_cast<std::int32_t>(dx20))), plane_bits);
+            // Per sub-pixel, 2^-30 raw units: |e| <= 2^16 and |dx|, |dy| < 2^14, so the numerators are below
+            // 2^31 and the gradients below 2^61 even for a triangle of area 1; the area is below 2^28, so the
+            // reciprocal's shift less plane_bits is within [2, 29]: scale_narrow's range.
+            const auto s32 = static_cast<std::int32_t>(sign);
+            const std::int64_t gxs = inv_area.scale_narrow(e1 * static_cast<std::int32_t>(dy20) - e2 * static_cast<std::int32_t>(dy10), s32, plane_bits);
+            const std::int64_t gys = inv_area.scale_narrow(e2 * static_cast<std::int32_t>(dx10) - e1 * static_cast<std::int32_t>(dx20), s32, plane_bits);
             p0[k] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(a0)) << plane_bits) + (std::uint64_t{1} << (plane_bits - step_bits - 1));
             pgx[k] = static_cast<std::uint64_t>(gxs);
             pgy[k] = static_cast<std::uint64_t>(gys);
