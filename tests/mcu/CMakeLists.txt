@@ -15,11 +15,14 @@ set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
 file(MAKE_DIRECTORY ${baked_dir})
 # name : scene : shading : bake options : label. The standard scene is defined with a 16-bit z-buffer (as the
 # peers draw it); the baker leaves it out for a single convex culled object, which `gouraud_no_z` shows.
+# `edges` is a cross-check rather than a benchmark: spans cut by every side of the window and hidden by the
+# depth test, which the standard scene has none of, drawn by the same walks (its checksum must equal too).
 set(configs
   "flat:standard:flat:--depth-buffer:flat, z-buffer"
   "gouraud:standard:gouraud:--depth-buffer:Gouraud, z-buffer"
   "gouraud_no_z:standard:gouraud::Gouraud, no z-buffer (as baked)"
-  "phong:standard_specular:phong:--depth-buffer:Phong + specular n = 32, z-buffer")
+  "phong:standard_specular:phong:--depth-buffer:Phong + specular n = 32, z-buffer"
+  "edges:edges:gouraud:--depth-buffer:Gouraud, z-buffer, spans clipped and occluded (edges.toml)")
 set(frames 2)
 # The header of the README's table; each test writes one row (mcu_bench.py).
 file(WRITE ${GLINT_REPORT_DIR}/mcu.0_header.txt

@@ -204,23 +204,22 @@ struct TriangleBox {
 // Wide = false: the area only of a narrow triangle (0 for a wider one, which is then not drawn).
 template <bool Wide = true>
 constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
-    TriangleBox b;
-    b.minx = min3(v[0].x, v[1].x, v[2].x);
-    b.maxx = max3(v[0].x, v[1].x, v[2].x);
-    b.miny = min3(v[0].y, v[1].y, v[2].y);
-    b.maxy = max3(v[0].y, v[1].y, v[2].y);
+    const std::int32_t minx = min3(v[0].x, v[1].x, v[2].x), maxx = max3(v[0].x, v[1].x, v[2].x);
+    const std::int32_t miny = min3(v[0].y, v[1].y, v[2].y), maxy = max3(v[0].y, v[1].y, v[2].y);
     constexpr std::uint32_t lim = (1u << 14) - 32;
     // (Unsigned differences: exact for max >= min, whatever the coordinates.)
-    b.narrow = static_cast<std::uint32_t>(b.maxx) - static_cast<std::uint32_t>(b.minx) < lim &&
-               static_cast<std::uint32_t>(b.maxy) - static_cast<std::uint32_t>(b.miny) < lim;
+    const bool narrow = static_cast<std::uint32_t>(maxx) - static_cast<std::uint32_t>(minx) < lim &&
+                        static_cast<std::uint32_t>(maxy) - static_cast<std::uint32_t>(miny) < lim;
     const std::int64_t ux = std::int64_t{v[1].x} - v[0].x, uy = std::int64_t{v[1].y} - v[0].y;
     const std::int64_t wx = std::int64_t{v[2].x} - v[0].x, wy = std::int64_t{v[2].y} - v[0].y;
-    if (b.narrow) {  // differences below 2^14: 32-bit products (on ARMv6-M no library call)
-        b.area_signed = static_cast<std::int32_t>(ux) * static_cast<std::int32_t>(wy) - static_cast<std::int32_t>(wx) * static_cast<std::int32_t>(uy);
+    std::int64_t area = 0;
+    if (narrow) {  // differences below 2^14: 32-bit products (on ARMv6-M no library call)
+        area = static_cast<std::int32_t>(ux) * static_cast<std::int32_t>(wy) - static_cast<std::int32_t>(wx) * static_cast<std::int32_t>(uy);
     } else if constexpr (Wide) {
-        b.area_signed = ux * wy - wx * uy;
+        area = ux * wy - wx * uy;
     }
-    return b;
+    // (Every member given: a TriangleBox formed member by member was zeroed first, by a call to memset.)
+    return TriangleBox{area, minx, maxx, miny, maxy, narrow};
 }
 
 // Attributes as planes over the screen, for shading that needs more precision than the stepped values carry
@@ -554,6 +553,15 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         } else {
             std::uint32_t at_o[M];  // the values at column o, from the chunk's first row down
             exact(at_o, 16 * o_rel + 8, chunk_y);
+            if constexpr (Depth && !Weights && std::is_same_v<I, std::int32_t> &&
+                          requires { shade.rows(0, 0, spans, at_o, sx, sy, std::uint32_t{0}, depth, 0); }) {
+                // The whole chunk walked by the shading stage (see rasterize()).
+                if (test_depth && shade.rows(chunk_row, n, spans, at_o, sx, sy, static_cast<std::uint32_t>(ox_i) + o_col,
+                                             depth + (chunk_row - win.row_begin) * win.width, win.width)) {
+                    if (row >= row_end) return;
+                    continue;
+                }
+            }
             for (int i = 0; i < n; ++i) {
                 const std::uint32_t dc = static_cast<std::uint32_t>(spans[i][0] - ox_i) - o_col;  // >= 0 (where drawn)
 #pragma GCC unroll 8
@@ -599,7 +607,12 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 // Without weights, shade may walk a span itself: shade.span<Test>(row, c0, c1, z, start, step) for pixels
 // [c0, c1) of the row, z the depth of pixel c0 when Test, start and step the planes' values at c0 and per
 // pixel (depth first when compiled in), drawing a pixel when its depth passes, as above; it returns whether
-// it did (false: the span is walked here, a fragment at a time).
+// it did (false: the span is walked here, a fragment at a time). With the depth test on, shade may walk up to
+// anchor_rows rows at once instead: shade.rows(row, n, spans, at, sx, sy, col, z, z_stride) for rows [row,
+// row + n), spans[i] = {c0, c1} (clamped to the window; empty when c0 >= c1), at the planes' values at column
+// col of the first row, sx and sy their steps per column and per row (the span of row i starts from
+// at + i·sy + (c0 - col)·sx, modulo 2^32), z the depth of the first row's column 0 (z_stride per row); it
+// returns whether it did.
 template <int Stepped, bool Weights, bool Wide = true, bool Depth = true, typename Shade>
 constexpr void rasterize(const ScreenVertex (&v)[3], const std::int32_t (*values)[3], const RasterWindow& win, std::uint16_t* depth,
                          Shade&& shade) {

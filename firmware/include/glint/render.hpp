@@ -143,6 +143,35 @@ struct GouraudSpans {
 #endif
         return false;
     }
+    // A chunk's rows at once (raster.hpp's rows hook): on ARMv7-M, RGB565 behind the depth test, by the
+    // assembly (detail/span_asm.hpp), which forms the spans' starts itself.
+    constexpr bool rows([[maybe_unused]] int row, [[maybe_unused]] int n, [[maybe_unused]] const std::int32_t (*spans)[2],
+                        [[maybe_unused]] const std::uint32_t (&at)[M], [[maybe_unused]] const std::uint32_t (&dx)[M],
+                        [[maybe_unused]] const std::uint32_t (&dy)[M], [[maybe_unused]] std::uint32_t col, [[maybe_unused]] std::uint16_t* z,
+                        [[maybe_unused]] int z_stride) const {
+#if defined(GLINT_ROWS_ASM)
+        if constexpr (Depth && std::is_same_v<Format, Rgb565>) {
+            std::uint8_t* p = frame.at(0, row - band);
+            if (!std::is_constant_evaluated() && ((reinterpret_cast<std::uintptr_t>(p) | static_cast<std::uintptr_t>(frame.stride)) & 1u) == 0) {
+                detail::GouraudRows job;
+                job.spans = spans[0];
+                job.spans_end = spans[n];
+                job.z = z;
+                job.pixel = p;
+                job.z_stride = 2 * z_stride;
+                job.pixel_stride = frame.stride;
+                for (std::size_t k = 0; k < 4; ++k) {
+                    job.at[k] = at[k] - col * dx[k];  // at column 0: the start of a span at c0 is at + c0·dx
+                    job.dy[k] = dy[k];
+                    job.dx[k] = dx[k];
+                }
+                detail::gouraud_rows_rgb565_asm(&job);
+                return true;
+            }
+        }
+#endif
+        return false;
+    }
     constexpr void operator()(const BasicFragment<static_cast<int>(C)>& fr) const {
         Steps::store_stepped(frame.at(fr.x, fr.y - band), fr.value);
     }

@@ -1,8 +1,10 @@
-// glint/detail/span_asm.hpp — Gouraud's span loop for RGB565 behind the depth test, in Cortex-M assembly.
+// glint/detail/span_asm.hpp — Gouraud's span loop for RGB565 behind the depth test, in Cortex-M assembly: a
+// span at a time (ARMv6-M and ARMv7-M), and on ARMv7-M the rows of a chunk at a time.
 //
 // Conventions
 //   - The same pixels as the rasterizer's own loop (raster.hpp's draw_span) storing through render.hpp's
-//     GouraudSpans, bit for bit (the QEMU benchmark's frame checksums equal the host's): the depth is
+//     GouraudSpans, bit for bit (the QEMU benchmark's frame checksums equal the host's, for the standard
+//     scene and for sim/scenes/edges.toml, whose spans are clipped and hidden): the depth is
 //     acc0 >> 14 as 16 bits, drawn when below the stored one; the colour
 //     ((acc1 >> 22) << 11) | ((acc2 >> 22) << 5) | (acc3 >> 22), stored little-endian (Rgb565; the
 //     big-endian Rgb565Be would need a REV16, and no QEMU test draws it yet: it takes the C loop); every
@@ -19,6 +21,7 @@
 //   - Compiled only for ARMv6-M and ARMv7-M (GLINT_SPAN_ASM); nothing here elsewhere.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #if defined(__GNUC__) && (defined(__ARM_ARCH_6M__) || defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__))
@@ -97,6 +100,90 @@ namespace glint::detail {
         : "cc", "memory");
 #endif
 }
+
+#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__)
+#define GLINT_ROWS_ASM 1
+
+// The rows of one chunk of a triangle (raster.hpp's rasterize_in, between two anchor rows), each span as
+// gouraud_span_rgb565_asm draws it, with the spans' starting values formed here: what the rasterizer's walk
+// does per row in C++ (the start values, the depth and pixel addresses, a call per span) in about a third of
+// the instructions. The assembly reads and updates this block (offsets asserted below).
+struct GouraudRows {
+    const std::int32_t* spans;      // (c0, c1) per row, c0 >= c1 for an empty row
+    const std::int32_t* spans_end;  // past the last row's
+    std::uint16_t* z;               // depth of the current row's column 0
+    std::uint8_t* pixel;            // pixel of the current row's column 0, 2-byte aligned
+    std::int32_t z_stride, pixel_stride;  // bytes from one row to the next (pixel_stride even)
+    std::uint32_t unused[2];
+    std::uint32_t at[4];  // depth, red, green, blue at the current row's column 0 (modulo 2^32)
+    std::uint32_t dy[4];  // their steps per row
+    std::uint32_t dx[4];  // and per column
+};
+static_assert(offsetof(GouraudRows, z_stride) == 16 && offsetof(GouraudRows, at) == 32 && offsetof(GouraudRows, dy) == 48 &&
+              offsetof(GouraudRows, dx) == 64 && sizeof(void*) == 4, "gouraud_rows_rgb565_asm: the block's layout");
+
+// Registers in the pixel loop: r0-r3 the accumulators, r4-r7 their steps, r9 the byte index from -2n up to
+// 0, r10 and r11 the ends of the pixels and the depths, r8 and r12 temporaries; lr the block throughout.
+// Per row: the block's pointers stepped (one LDM, one STM), at += dy (LDM, four ADDs, STM), the span's
+// start at + c0·dx (four MLAs).
+[[gnu::naked, gnu::noinline]] inline void gouraud_rows_rgb565_asm([[maybe_unused]] GouraudRows* rows) {
+    asm volatile(
+        "push  {r4-r11, lr}\n\t"
+        "mov   lr, r0\n"
+        "1:\n\t"
+        "ldm   lr, {r0-r3}\n\t"          // spans, spans_end, z, pixel
+        "cmp   r0, r1\n\t"
+        "beq   9f\n\t"
+        "ldrd  r8, r9, [r0], #8\n\t"     // c0, c1
+        "ldrd  r10, r11, [lr, #16]\n\t"
+        "add   r10, r10, r2\n\t"
+        "add   r11, r11, r3\n\t"
+        "stm   lr, {r0, r1, r10, r11}\n\t"  // the next row's
+        "add   r11, r2, r9, lsl #1\n\t"  // the depths' end
+        "add   r10, r3, r9, lsl #1\n\t"  // the pixels' end
+        "add   r12, lr, #32\n\t"
+        "ldm   r12, {r0-r3}\n\t"          // at
+        "ldrd  r4, r5, [lr, #48]\n\t"
+        "ldrd  r6, r7, [lr, #56]\n\t"
+        "add   r4, r4, r0\n\t"
+        "add   r5, r5, r1\n\t"
+        "add   r6, r6, r2\n\t"
+        "add   r7, r7, r3\n\t"
+        "stm   r12, {r4-r7}\n\t"          // the next row's at
+        "cmp   r8, r9\n\t"
+        "bge   1b\n\t"                    // an empty span
+        "sub   r9, r8, r9\n\t"
+        "lsl   r9, r9, #1\n\t"            // -2n
+        "ldrd  r4, r5, [lr, #64]\n\t"
+        "ldrd  r6, r7, [lr, #72]\n\t"
+        "mla   r0, r4, r8, r0\n\t"
+        "mla   r1, r5, r8, r1\n\t"
+        "mla   r2, r6, r8, r2\n\t"
+        "mla   r3, r7, r8, r3\n"
+        "2:\n\t"
+        "ldrh  r12, [r11, r9]\n\t"
+        "ubfx  r8, r0, #14, #16\n\t"
+        "cmp   r8, r12\n\t"
+        "bhs   3f\n\t"
+        "strh  r8, [r11, r9]\n\t"
+        "lsrs  r8, r1, #22\n\t"
+        "lsrs  r12, r2, #22\n\t"
+        "orr   r8, r12, r8, lsl #6\n\t"
+        "lsrs  r12, r3, #22\n\t"
+        "orr   r8, r12, r8, lsl #5\n\t"
+        "strh  r8, [r10, r9]\n"
+        "3:\n\t"
+        "add   r0, r0, r4\n\t"
+        "add   r1, r1, r5\n\t"
+        "add   r2, r2, r6\n\t"
+        "add   r3, r3, r7\n\t"
+        "adds  r9, r9, #2\n\t"
+        "bne   2b\n\t"
+        "b     1b\n"
+        "9:\n\t"
+        "pop   {r4-r11, pc}\n\t");
+}
+#endif
 
 }  // namespace glint::detail
 
