@@ -101,13 +101,14 @@ namespace glint::detail {
 #endif
 }
 
-#if defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__)
 #define GLINT_ROWS_ASM 1
 
 // The rows of one chunk of a triangle (raster.hpp's rasterize_in, between two anchor rows), each span as
 // gouraud_span_rgb565_asm draws it, with the spans' starting values formed here: what the rasterizer's walk
 // does per row in C++ (the start values, the depth and pixel addresses, a call per span) in about a third of
-// the instructions. The assembly reads and updates this block (offsets asserted below).
+// the instructions. The assembly reads and updates this block (offsets asserted below). The depth
+// accumulator stays below 2^30 (raster.hpp: a stepped value within 0.15 raw units of its vertices' range,
+// half a unit added), so acc >> 14 is the 16-bit depth without masking.
 struct GouraudRows {
     const std::int32_t* spans;      // (c0, c1) per row, c0 >= c1 for an empty row
     const std::int32_t* spans_end;  // past the last row's
@@ -122,7 +123,136 @@ struct GouraudRows {
 static_assert(offsetof(GouraudRows, z_stride) == 16 && offsetof(GouraudRows, at) == 32 && offsetof(GouraudRows, dy) == 48 &&
               offsetof(GouraudRows, dx) == 64 && sizeof(void*) == 4, "gouraud_rows_rgb565_asm: the block's layout");
 
-// Registers in the pixel loop: r0-r3 the accumulators, r4-r7 their steps, r9 the byte index from -2n up to
+#if defined(__ARM_ARCH_6M__)
+// ARMv6-M: eight low registers only for loads, stores, shifts and MULS. In the pixel loop r2 walks the depths
+// (r3 the pixels' offset from them), r0, r1, r5, r6 are the accumulators, r4 and r7 temporaries, r8-r11 the
+// steps per column (loaded once), r12 the depths' end; lr the block. Per row: the block's pointers stepped,
+// and per accumulator at += dy and the start at + c0·dx (two loads, a store, a MOV from the step's high
+// register, MULS and two ADDS).
+[[gnu::naked, gnu::noinline]] inline void gouraud_rows_rgb565_asm([[maybe_unused]] GouraudRows* rows) {
+    asm volatile(
+        ".syntax unified\n\t"
+        "push  {r4-r7, lr}\n\t"
+        "mov   r4, r8\n\t"
+        "mov   r5, r9\n\t"
+        "mov   r6, r10\n\t"
+        "mov   r7, r11\n\t"
+        "push  {r4-r7}\n\t"
+        "mov   lr, r0\n\t"
+        "movs  r1, #64\n\t"
+        "adds  r1, r0, r1\n\t"
+        "ldm   r1!, {r4-r7}\n\t"         // dx
+        "mov   r8, r4\n\t"
+        "mov   r9, r5\n\t"
+        "mov   r10, r6\n\t"
+        "mov   r11, r7\n"
+        "1:\n\t"
+        "mov   r7, lr\n\t"
+        "ldm   r7!, {r0-r3}\n\t"         // spans, spans_end, z, pixel
+        "cmp   r0, r1\n\t"
+        "beq   9f\n\t"
+        "ldm   r0!, {r4, r5}\n\t"        // c0, c1
+        "mov   r6, lr\n\t"
+        "str   r0, [r6]\n\t"
+        "ldm   r7!, {r0, r1}\n\t"        // the strides
+        "adds  r0, r2, r0\n\t"
+        "adds  r1, r3, r1\n\t"
+        "str   r0, [r6, #8]\n\t"
+        "str   r1, [r6, #12]\n\t"        // the next row's z and pixel
+        "adds  r7, #8\n\t"               // at
+        "cmp   r4, r5\n\t"
+        "bge   5f\n\t"                   // an empty span
+        "subs  r3, r3, r2\n\t"           // the pixels' offset from the depths
+        "lsls  r0, r4, #1\n\t"
+        "adds  r2, r2, r0\n\t"           // the depth of c0
+        "mov   r12, r5\n\t"
+        "ldr   r0, [r7]\n\t"
+        "ldr   r1, [r7, #16]\n\t"
+        "adds  r1, r0, r1\n\t"
+        "str   r1, [r7]\n\t"
+        "mov   r1, r8\n\t"
+        "muls  r1, r4, r1\n\t"
+        "adds  r0, r0, r1\n\t"
+        "ldr   r1, [r7, #4]\n\t"
+        "ldr   r5, [r7, #20]\n\t"
+        "adds  r5, r1, r5\n\t"
+        "str   r5, [r7, #4]\n\t"
+        "mov   r5, r9\n\t"
+        "muls  r5, r4, r5\n\t"
+        "adds  r1, r1, r5\n\t"
+        "ldr   r5, [r7, #8]\n\t"
+        "ldr   r6, [r7, #24]\n\t"
+        "adds  r6, r5, r6\n\t"
+        "str   r6, [r7, #8]\n\t"
+        "mov   r6, r10\n\t"
+        "muls  r6, r4, r6\n\t"
+        "adds  r5, r5, r6\n\t"
+        "push  {r3}\n\t"
+        "ldr   r6, [r7, #12]\n\t"
+        "ldr   r3, [r7, #28]\n\t"
+        "adds  r3, r6, r3\n\t"
+        "str   r3, [r7, #12]\n\t"
+        "mov   r3, r11\n\t"
+        "muls  r3, r4, r3\n\t"
+        "adds  r6, r6, r3\n\t"
+        "pop   {r3}\n\t"
+        "mov   r7, r12\n\t"
+        "subs  r7, r7, r4\n\t"
+        "lsls  r7, r7, #1\n\t"
+        "adds  r7, r2, r7\n\t"
+        "mov   r12, r7\n"                // the depths' end
+        "2:\n\t"
+        "lsrs  r4, r0, #14\n\t"
+        "ldrh  r7, [r2]\n\t"
+        "cmp   r4, r7\n\t"
+        "bhs   3f\n\t"
+        "strh  r4, [r2]\n\t"
+        "lsrs  r4, r1, #22\n\t"
+        "lsls  r4, r4, #11\n\t"
+        "lsrs  r7, r5, #22\n\t"
+        "lsls  r7, r7, #5\n\t"
+        "orrs  r4, r7\n\t"
+        "lsrs  r7, r6, #22\n\t"
+        "orrs  r4, r7\n\t"
+        "strh  r4, [r2, r3]\n"
+        "3:\n\t"
+        "adds  r2, #2\n\t"
+        "add   r0, r8\n\t"
+        "add   r1, r9\n\t"
+        "add   r5, r10\n\t"
+        "add   r6, r11\n\t"
+        "cmp   r2, r12\n\t"
+        "bne   2b\n\t"
+        "b     1b\n"
+        "5:\n\t"
+        "ldr   r0, [r7]\n\t"
+        "ldr   r1, [r7, #16]\n\t"
+        "adds  r0, r0, r1\n\t"
+        "str   r0, [r7]\n\t"
+        "ldr   r0, [r7, #4]\n\t"
+        "ldr   r1, [r7, #20]\n\t"
+        "adds  r0, r0, r1\n\t"
+        "str   r0, [r7, #4]\n\t"
+        "ldr   r0, [r7, #8]\n\t"
+        "ldr   r1, [r7, #24]\n\t"
+        "adds  r0, r0, r1\n\t"
+        "str   r0, [r7, #8]\n\t"
+        "ldr   r0, [r7, #12]\n\t"
+        "ldr   r1, [r7, #28]\n\t"
+        "adds  r0, r0, r1\n\t"
+        "str   r0, [r7, #12]\n\t"
+        "b     1b\n"
+        "9:\n\t"
+        "pop   {r4-r7}\n\t"
+        "mov   r8, r4\n\t"
+        "mov   r9, r5\n\t"
+        "mov   r10, r6\n\t"
+        "mov   r11, r7\n\t"
+        "pop   {r4-r7, pc}\n\t"
+        ".syntax divided\n\t");
+}
+#else
+// ARMv7-M. Registers in the pixel loop: r0-r3 the accumulators, r4-r7 their steps, r9 the byte index from -2n up to
 // 0, r10 and r11 the ends of the pixels and the depths, r8 and r12 temporaries; lr the block throughout.
 // Per row: the block's pointers stepped (one LDM, one STM), at += dy (LDM, four ADDs, STM), the span's
 // start at + c0·dx (four MLAs).
