@@ -93,6 +93,22 @@ TEST(Integer, BitLengthAndIsqrt) {
     }
 }
 
+// The 64 x 16-bit product (ARMv6-M's exact plane values in the rasterizer) equals the plain one modulo 2^64:
+// the extremes and 10^6 random pairs.
+TEST(Integer, Product64By16IsExact) {
+    using glint::detail::mul_u64_u16;
+    const std::uint64_t edges[] = {0, 1, 0xFFFFFFFFu, 0x100000000u, 0xFFFFFFFFFFFFFFFFu, 0x8000000000000000u, 0x00000000FFFF0000u, 0x7FFFFFFFFFFFFFFFu};
+    for (std::uint64_t a : edges)
+        for (std::uint32_t b : {0u, 1u, 2u, 0x8000u, 0xFFFFu}) ASSERT_EQ(mul_u64_u16(a, b), a * b) << a << " * " << b;
+    std::mt19937_64 rng(13);
+    for (int i = 0; i < 1000000; ++i) {
+        const std::uint64_t a = rng();
+        const auto b = static_cast<std::uint32_t>(rng() & 0xFFFFu);
+        ASSERT_EQ(mul_u64_u16(a, b), a * b) << a << " * " << b;
+    }
+    static_assert(mul_u64_u16(0xFFFFFFFFFFFFFFFFu, 0xFFFFu) == 0xFFFFFFFFFFFFFFFFu * 0xFFFFu);
+}
+
 // The 16-bit-halves product (ARMv6-M's path to 64-bit products) equals the plain one: the extremes and 10^6
 // random pairs, signed and unsigned.
 TEST(Integer, ProductFromHalvesIsExact) {

@@ -418,6 +418,11 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             p0[k] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(a0)) << plane_bits) + (std::uint64_t{1} << (plane_bits - step_bits - 1));
             pgx[k] = static_cast<std::uint64_t>(gxs);
             pgy[k] = static_cast<std::uint64_t>(gys);
+            // Without a long multiply the plane is kept from the box's corner instead of vertex 0 (the same
+            // values modulo 2^64): every point exact() reads is then at non-negative coordinates below 2^16
+            // (in the box, plus a pixel), and its products are 64 x 16-bit ones, not calls to __aeabi_lmul.
+            if constexpr (!has_long_multiply)
+                p0[k] -= mul_u64_u16(pgx[k], static_cast<std::uint32_t>(r[0].x)) + mul_u64_u16(pgy[k], static_cast<std::uint32_t>(r[0].y));
             // Per pixel (16 sub-pixels), 2^-14 raw units.
             gx = round_shift(gxs, plane_bits - step_bits - 4);
             gy = round_shift(gys, plane_bits - step_bits - 4);
@@ -441,7 +446,12 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // rounding. At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is
     // harmless, since the accumulators wrap and the values reached inside the triangle are in range.
     auto exact = [&](std::uint32_t (&acc)[M], std::int64_t px, std::int64_t py) {
-        if constexpr (planes64) {
+        if constexpr (planes64 && !has_long_multiply) {
+            const auto ux = static_cast<std::uint32_t>(px), uy = static_cast<std::uint32_t>(py);
+#pragma GCC unroll 8
+            for (std::size_t k = 0; k < N; ++k)
+                acc[k] = static_cast<std::uint32_t>((p0[k] + mul_u64_u16(pgx[k], ux) + mul_u64_u16(pgy[k], uy)) >> (plane_bits - step_bits)) + step_round;
+        } else if constexpr (planes64) {
             const auto ux = static_cast<std::uint64_t>(px - r[0].x), uy = static_cast<std::uint64_t>(py - r[0].y);
 #pragma GCC unroll 8
             for (std::size_t k = 0; k < N; ++k)

@@ -94,6 +94,14 @@ constexpr auto mul_wide(A a, B b) {
     return static_cast<W>(W{static_cast<N>(a)} * W{static_cast<N>(b)});
 }
 
+// a · b modulo 2^64 for b < 2^16: three 32-bit products (where a 64 x 64-bit product is a library call).
+constexpr std::uint64_t mul_u64_u16(std::uint64_t a, std::uint32_t b) {
+    const auto lo = static_cast<std::uint32_t>(a), hi = static_cast<std::uint32_t>(a >> 32);
+    const std::uint32_t t0 = (lo & 0xFFFFu) * b, t1 = (lo >> 16) * b;  // each below 2^32
+    const std::uint32_t r = t0 + (t1 << 16);
+    return (std::uint64_t{(t1 >> 16) + (r < t0 ? 1u : 0u) + hi * b} << 32) | r;
+}
+
 // The exact product of two raw values of one representation in its wide type (mul_wide for 32-bit ones).
 template <typename R>
 constexpr wide_t<R> mul_rep(R a, R b) {
