@@ -143,7 +143,7 @@ struct GouraudSpans {
 #endif
         return false;
     }
-    // A chunk's rows at once (raster.hpp's rows hook): on ARMv7-M, RGB565 behind the depth test, by the
+    // A chunk's rows at once (raster.hpp's rows hook): on Cortex-M, RGB565 behind the depth test, by the
     // assembly (detail/span_asm.hpp), which forms the spans' starts itself.
     constexpr bool rows([[maybe_unused]] int row, [[maybe_unused]] int n, [[maybe_unused]] const std::int32_t (*spans)[2],
                         [[maybe_unused]] const std::uint32_t (&at)[M], [[maybe_unused]] const std::uint32_t (&dx)[M],
@@ -160,7 +160,8 @@ struct GouraudSpans {
                 job.pixel = p;
                 job.z_stride = 2 * z_stride;
                 job.pixel_stride = frame.stride;
-                for (std::size_t k = 0; k < 4; ++k) {
+                static_assert(M == 4, "GouraudSpans::rows: depth and three channels");
+                for (std::size_t k = 0; k < M; ++k) {
                     job.at[k] = at[k] - col * dx[k];  // at column 0: the start of a span at c0 is at + c0·dx
                     job.dy[k] = dy[k];
                     job.dx[k] = dx[k];

@@ -1,5 +1,5 @@
-// glint/detail/span_asm.hpp — Gouraud's span loop for RGB565 behind the depth test, in Cortex-M assembly: a
-// span at a time (ARMv6-M and ARMv7-M), and on ARMv7-M the rows of a chunk at a time.
+// glint/detail/span_asm.hpp — Gouraud's span loop for RGB565 behind the depth test, in Cortex-M assembly
+// (ARMv6-M and ARMv7-M): a span at a time, and the rows of a chunk at a time.
 //
 // Conventions
 //   - The same pixels as the rasterizer's own loop (raster.hpp's draw_span) storing through render.hpp's
@@ -12,13 +12,14 @@
 //   - Why assembly: the loop has 13 live values. On ARMv6-M GCC 12 cannot keep them in registers (eight low
 //     ones serve shifts, loads and stores; the high ones only move, add and compare) and spills two per
 //     pixel; here the accumulators, the pointer and the temporaries take r0-r7 and the steps and the end the
-//     high registers: 21 instructions per drawn pixel instead of 31. On ARMv7-M one index counting up to zero
+//     high registers: 21 instructions per drawn pixel instead of 31 (20 in the rows routine, whose depth
+//     needs no UXTH: see GouraudRows). On ARMv7-M one index counting up to zero
 //     addresses both the depth and the pixel and ends the loop: 17 instead of 18.
 //   - Halfword stores: the caller checks that the pixels are 2-byte aligned (ARMv6-M has no unaligned
 //     access; on ARMv7-M it would be slower).
 //   - A function of its own (not inlined): its 13 registers would otherwise crowd the rasterizer's walk around
 //     it (measured: inlined, the walk lost more on Cortex-M3 than the loop gained).
-//   - Compiled only for ARMv6-M and ARMv7-M (GLINT_SPAN_ASM); nothing here elsewhere.
+//   - Compiled only for ARMv6-M and ARMv7-M (GLINT_SPAN_ASM, GLINT_ROWS_ASM); nothing here elsewhere.
 #pragma once
 
 #include <cstddef>
