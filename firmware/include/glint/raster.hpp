@@ -403,7 +403,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // The wide walk takes the exact values at every span's start: its spans lie far from the box's corner,
     // where the reciprocal's relative error would show.
     bool exact_spans = !planes64;
-    std::uint32_t steep_bits = 0;  // planes64: the gradients' high words, one's-complement magnitudes, OR-ed
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k < D ? v[0].z : values[k - D][0];
@@ -427,10 +426,6 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             // Per pixel (16 sub-pixels), 2^-14 raw units.
             gx = round_shift(gxs, plane_bits - step_bits - 4);
             gy = round_shift(gys, plane_bits - step_bits - 4);
-            // Steep (below): from the unrounded gradients, |g| >= 2^(29 + 12) within a unit, by their high
-            // words alone (x ^ (x >> 31) is |x| for x >= 0 and |x| - 1 below).
-            const auto hx = static_cast<std::int32_t>(gxs >> 32), hy = static_cast<std::int32_t>(gys >> 32);
-            steep_bits |= static_cast<std::uint32_t>(hx ^ (hx >> 31)) | static_cast<std::uint32_t>(hy ^ (hy >> 31));
         } else {
             d1[k] = e1;
             d2[k] = e2;
@@ -444,9 +439,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         }
         sx[k] = static_cast<std::uint32_t>(gx);  // modulo 2^32: the accumulators wrap, the values they reach do not
         sy[k] = static_cast<std::uint32_t>(gy);
-        if constexpr (!planes64) exact_spans = exact_spans || gx >= steep || -gx >= steep || gy >= steep || -gy >= steep;
+        exact_spans = exact_spans || gx >= steep || -gx >= steep || gy >= steep || -gy >= steep;
     }
-    if constexpr (planes64) exact_spans = steep_bits >= (1u << (29 + plane_bits - step_bits - 4 - 32));
     // The exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A, as the 64-bit
     // plane (modulo 2^64: its terms may exceed the values they sum to) rounded to 2^-14 raw, or with one
     // rounding. At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is
@@ -504,8 +498,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     // box, which keeps the narrow walk's products in 32 bits), else the box's first column. A span starts
     // from the value at o plus (c0 - o)·sx, and the value at o steps by sy from row to row, taken exactly
     // on the triangle's first row and on every row that is a multiple of anchor_rows. Each rounded step is
-    // within 1.5 units (of 2^-14 raw) while it is below 2^29 units (tested on the unrounded gradients, within
-    // a unit); the value at o, up to 1024 pixels off
+    // within 1.5 units (of 2^-14 raw) while it is below 2^29 units; the value at o, up to 1024 pixels off
     // the triangle, within 1 + 2^(29+10-30) units (the narrow walk's 64-bit plane: each gradient within 2^-30
     // raw per sub-pixel, so within 1.5 units); so a value is less than 513 + anchor_rows · 1.5 + 1024 · 1.5
     // units from the exact one, below 0.15 raw units: rounded to its raw unit it stays within its vertices'
