@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "glint/detail/span_sse2.hpp"
 #include "glint/geometry.hpp"
 #include "glint/raster.hpp"
 #include "glint/render.hpp"
@@ -282,6 +283,51 @@ TEST(Raster, ReciprocalScaleNarrowEqualsScale) {
         ASSERT_EQ(r.scale_narrow(g, sign, bits), r.scale(std::int64_t{sign} * g, bits)) << a << " " << g << " " << bits;
     }
 }
+
+#if defined(GLINT_SPAN_SSE2)
+// The SSE2 span (the host's Gouraud RGB565 pixels behind the depth test) equals the scalar loop it stands for,
+// depths and pixels, on random spans of 1 to 40 pixels over random depths (about half of them hidden).
+TEST(Raster, GouraudSpanSse2EqualsTheScalarLoop) {
+    std::mt19937 rng(29);
+    for (int t = 0; t < 20000; ++t) {
+        const int n = 1 + static_cast<int>(rng() % 40);
+        std::uint32_t acc[4], step[4];
+        auto pick = [&](std::uint32_t lo, std::uint32_t hi) { return lo + static_cast<std::uint32_t>(rng() % (hi - lo)); };
+        acc[0] = pick(1u << 26, 1u << 29);
+        step[0] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rng() % (1u << 21)) - (1 << 20));
+        const std::uint32_t top[3] = {31u << 22, 63u << 22, 31u << 22};
+        for (int k = 1; k < 4; ++k) {
+            const std::uint32_t span = top[k - 1] / 2;
+            acc[k] = pick(span / 2, span + span / 2);
+            step[k] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rng() % (span / 64)) - static_cast<std::int32_t>(span / 128));
+        }
+        std::uint16_t z[40], z_want[40];
+        std::uint8_t px[80], px_want[80];
+        for (int i = 0; i < 40; ++i) {
+            z[i] = z_want[i] = static_cast<std::uint16_t>(((acc[0] + static_cast<std::uint32_t>(i) * step[0]) >> 14) + (rng() % 2000) - 1000);
+            px[2 * i] = px_want[2 * i] = static_cast<std::uint8_t>(rng());
+            px[2 * i + 1] = px_want[2 * i + 1] = static_cast<std::uint8_t>(rng());
+        }
+        std::uint32_t a[4] = {acc[0], acc[1], acc[2], acc[3]};
+        for (int i = 0; i < n; ++i) {
+            const auto z16 = static_cast<std::uint16_t>(a[0] >> 14);
+            if (z16 < z_want[i]) {
+                z_want[i] = z16;
+                const std::uint32_t v = ((a[1] >> 22) << 11) | ((a[2] >> 22) << 5) | (a[3] >> 22);
+                px_want[2 * i] = static_cast<std::uint8_t>(v & 0xFF);
+                px_want[2 * i + 1] = static_cast<std::uint8_t>(v >> 8);
+            }
+            for (int k = 0; k < 4; ++k) a[k] += step[k];
+        }
+        detail::gouraud_span_rgb565_sse2(z, px, n, acc, detail::Sse2Steps(step));
+        for (int i = 0; i < 40; ++i) {
+            ASSERT_EQ(z[i], z_want[i]) << "span " << t << " of " << n << ", pixel " << i;
+            ASSERT_EQ(px[2 * i], px_want[2 * i]) << "span " << t << " of " << n << ", pixel " << i;
+            ASSERT_EQ(px[2 * i + 1], px_want[2 * i + 1]) << "span " << t << " of " << n << ", pixel " << i;
+        }
+    }
+}
+#endif
 
 // The depth of a vertex comes from one 32-bit division (geometry.hpp): within 4.5 of the exact
 // 65535·far·(d − near) / (d·(far − near)) (perspective) or 65535·(d − near) / (far − near) (orthographic):

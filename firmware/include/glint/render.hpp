@@ -28,6 +28,7 @@
 
 #include "glint/color.hpp"
 #include "glint/detail/span_asm.hpp"
+#include "glint/detail/span_sse2.hpp"
 #include "glint/features.hpp"
 #include "glint/fixed.hpp"
 #include "glint/geometry.hpp"
@@ -120,9 +121,9 @@ struct ColourSteps {
 template <typename Format>
 using Stepping = std::conditional_t<requires { Format::stepped_channels; }, Format, ColourSteps<Format>>;
 
-// Gouraud's pixels: the stepped colours stored in the pixel format (Stepping). On Cortex-M an RGB565 span
-// behind the depth test is walked by the assembly loop (detail/span_asm.hpp); every other span by the
-// rasterizer, a pixel at a time.
+// Gouraud's pixels: the stepped colours stored in the pixel format (Stepping). An RGB565 span behind the
+// depth test is walked on Cortex-M by the assembly loop (detail/span_asm.hpp), on x86-64 four pixels at a
+// time with SSE2 (detail/span_sse2.hpp); every other span by the rasterizer, a pixel at a time.
 template <typename Format, bool Depth>
 struct GouraudSpans {
     using Steps = Stepping<Format>;
@@ -140,11 +141,19 @@ struct GouraudSpans {
                 return true;
             }
         }
+#elif defined(GLINT_SPAN_SSE2)
+        if constexpr (Test && Depth && std::is_same_v<Format, Rgb565>) {
+            if (!std::is_constant_evaluated() && c1 > c0) {
+                detail::gouraud_span_rgb565_sse2(z, frame.at(c0, row - band), c1 - c0, start, detail::Sse2Steps(step));
+                return true;
+            }
+        }
 #endif
         return false;
     }
-    // A chunk's rows at once (raster.hpp's rows hook): on Cortex-M, RGB565 behind the depth test, by the
-    // assembly (detail/span_asm.hpp), which forms the spans' starts itself.
+    // A chunk's rows at once (raster.hpp's rows hook), RGB565 behind the depth test: on Cortex-M by the
+    // assembly (detail/span_asm.hpp), which forms the spans' starts itself; on x86-64 with SSE2, the steps'
+    // vectors formed once for the chunk.
     constexpr bool rows([[maybe_unused]] int row, [[maybe_unused]] int n, [[maybe_unused]] const std::int32_t (*spans)[2],
                         [[maybe_unused]] const std::uint32_t (&at)[M], [[maybe_unused]] const std::uint32_t (&dx)[M],
                         [[maybe_unused]] const std::uint32_t (&dy)[M], [[maybe_unused]] std::uint32_t col, [[maybe_unused]] std::uint16_t* z,
@@ -167,6 +176,23 @@ struct GouraudSpans {
                     job.dx[k] = dx[k];
                 }
                 detail::gouraud_rows_rgb565_asm(&job);
+                return true;
+            }
+        }
+#elif defined(GLINT_SPAN_SSE2)
+        if constexpr (Depth && std::is_same_v<Format, Rgb565>) {
+            if (!std::is_constant_evaluated()) {
+                const detail::Sse2Steps steps(dx);
+                std::uint32_t a[M] = {at[0], at[1], at[2], at[3]};
+                for (int i = 0; i < n; ++i, z += z_stride) {
+                    const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
+                    if (c0 < c1) {
+                        const auto dc = static_cast<std::uint32_t>(c0) - col;
+                        const std::uint32_t start[M] = {a[0] + dc * dx[0], a[1] + dc * dx[1], a[2] + dc * dx[2], a[3] + dc * dx[3]};
+                        detail::gouraud_span_rgb565_sse2(z + c0, frame.at(c0, row + i - band), c1 - c0, start, steps);
+                    }
+                    for (std::size_t k = 0; k < M; ++k) a[k] += dy[k];
+                }
                 return true;
             }
         }
