@@ -130,8 +130,13 @@ struct Reciprocal {
     constexpr std::int64_t scale_narrow(std::int32_t g, std::int32_t sign, int bits) const {
         const int s = shift - bits;
         const std::uint64_t p = mul_wide(magnitude(g), static_cast<std::uint32_t>(m)) + (std::uint32_t{1} << (s - 1));
-        const auto lo = static_cast<std::uint32_t>(p), hi = static_cast<std::uint32_t>(p >> 32);
-        const auto v = static_cast<std::int64_t>((std::uint64_t{hi >> s} << 32) | ((lo >> s) | (hi << (32 - s))));
+        std::int64_t v;
+        if constexpr (sizeof(void*) >= 8) {
+            v = static_cast<std::int64_t>(p >> s);  // one instruction on a 64-bit core
+        } else {  // the halves, each shifted by less than 32 (a 64-bit shift by a variable is a branchy sequence)
+            const auto lo = static_cast<std::uint32_t>(p), hi = static_cast<std::uint32_t>(p >> 32);
+            v = static_cast<std::int64_t>((std::uint64_t{hi >> s} << 32) | ((lo >> s) | (hi << (32 - s))));
+        }
         return (g < 0) != (sign < 0) ? -v : v;
     }
 };
