@@ -122,7 +122,7 @@ template <typename Format>
 using Stepping = std::conditional_t<requires { Format::stepped_channels; }, Format, ColourSteps<Format>>;
 
 // Gouraud's pixels: the stepped colours stored in the pixel format (Stepping). An RGB565 span behind the
-// depth test is walked on Cortex-M by the assembly loop (detail/span_asm.hpp), on x86-64 four pixels at a
+// depth test is walked on Cortex-M by the assembly loop (detail/span_asm.hpp), on x86-64 eight pixels at a
 // time with SSE2 (detail/span_sse2.hpp); every other span by the rasterizer, a pixel at a time.
 template <typename Format, bool Depth>
 struct GouraudSpans {
