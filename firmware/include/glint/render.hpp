@@ -144,7 +144,7 @@ struct GouraudSpans {
 #elif defined(GLINT_SPAN_SSE2)
         if constexpr (Test && Depth && std::is_same_v<Format, Rgb565>) {
             if (!std::is_constant_evaluated() && c1 > c0) {
-                detail::gouraud_span_rgb565_sse2(z, frame.at(c0, row - band), c1 - c0, start, detail::Sse2Steps(step));
+                detail::gouraud_span_rgb565_sse2(z, frame.at(c0, row - band), c1 - c0, start, step);
                 return true;
             }
         }
@@ -182,17 +182,7 @@ struct GouraudSpans {
 #elif defined(GLINT_SPAN_SSE2)
         if constexpr (Depth && std::is_same_v<Format, Rgb565>) {
             if (!std::is_constant_evaluated()) {
-                const detail::Sse2Steps steps(dx);
-                std::uint32_t a[M] = {at[0], at[1], at[2], at[3]};
-                for (int i = 0; i < n; ++i, z += z_stride) {
-                    const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
-                    if (c0 < c1) {
-                        const auto dc = static_cast<std::uint32_t>(c0) - col;
-                        const std::uint32_t start[M] = {a[0] + dc * dx[0], a[1] + dc * dx[1], a[2] + dc * dx[2], a[3] + dc * dx[3]};
-                        detail::gouraud_span_rgb565_sse2(z + c0, frame.at(c0, row + i - band), c1 - c0, start, steps);
-                    }
-                    for (std::size_t k = 0; k < M; ++k) a[k] += dy[k];
-                }
+                detail::gouraud_rows_rgb565_sse2(z, z_stride, frame.at(0, row - band), frame.stride, n, spans, at, dx, dy, col);
                 return true;
             }
         }

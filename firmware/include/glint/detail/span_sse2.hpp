@@ -135,6 +135,29 @@ struct Sse2Steps {
     }
 }
 
+// The same with the steps' vectors formed here (one span).
+inline void gouraud_span_rgb565_sse2(std::uint16_t* z, std::uint8_t* pixel, int n, const std::uint32_t (&acc)[4], const std::uint32_t (&step)[4]) {
+    gouraud_span_rgb565_sse2(z, pixel, n, acc, Sse2Steps(step));
+}
+
+// Rows [0, n) of a chunk (raster.hpp's rows hook): spans[i] = {c0, c1}, at the values at column col of row 0,
+// dx and dy their steps per column and per row; z and pixel at column 0 of row 0, their strides in elements
+// and bytes.
+inline void gouraud_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride, int n, const std::int32_t (*spans)[2],
+                                     const std::uint32_t (&at)[4], const std::uint32_t (&dx)[4], const std::uint32_t (&dy)[4], std::uint32_t col) {
+    const Sse2Steps steps(dx);
+    std::uint32_t a[4] = {at[0], at[1], at[2], at[3]};
+    for (int i = 0; i < n; ++i, z += z_stride, pixel += pixel_stride) {
+        const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
+        if (c0 < c1) {
+            const auto dc = static_cast<std::uint32_t>(c0) - col;
+            const std::uint32_t start[4] = {a[0] + dc * dx[0], a[1] + dc * dx[1], a[2] + dc * dx[2], a[3] + dc * dx[3]};
+            gouraud_span_rgb565_sse2(z + c0, pixel + 2 * c0, c1 - c0, start, steps);
+        }
+        for (int k = 0; k < 4; ++k) a[k] += dy[k];
+    }
+}
+
 }  // namespace glint::detail
 
 #endif
