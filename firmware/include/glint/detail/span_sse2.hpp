@@ -15,8 +15,9 @@
 //     are touched. A span's last pixels are the group ending at its last pixel, overlapping the one before it
 //     (done twice, a pixel gives the same result: drawn, it holds its own depth, which is not below itself);
 //     spans of four to seven pixels take two such groups of four, shorter ones the scalar loop.
-//   - Cost (x86-64 instructions): about 45 per group of eight, against about 25 per pixel in the scalar loop;
-//     per span the lanes' starts (the steps' vectors are formed once per chunk of rows: Sse2Steps).
+//   - Cost per group of eight: eight additions, two 16-byte loads and stores, the depth compare and two
+//     blends, the colours' shifts and packs (about 45 x86-64 instructions); per span the lanes' starts (the
+//     steps' vectors are formed once per chunk of rows: Sse2Steps). .ci/bench gives the frame's exact count.
 //   - Compiled where the compiler defines __SSE2__ (GLINT_SPAN_SSE2); nothing here elsewhere.
 #pragma once
 
