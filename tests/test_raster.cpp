@@ -353,3 +353,83 @@ TEST(Raster, VertexDepthIsWithinItsBoundOfExact) {
     }
     std::printf("vertex depth: worst error %.3f of 65535 over 200000 depths (bound 4.5)\n", worst);
 }
+
+// The eye in object space (geometry.hpp object_eye) against the double-precision inverse, for random
+// rotations, scales (uneven, mirrored) and translations: the eye within 2^-12 of its distance, or 4 raw units.
+TEST(Culling, ObjectEyeIsTheInverseTransformsImageOfTheOrigin) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+        double m[3][3], t[3];
+        for (auto& row : m)
+            for (double& x : row) x = u(rng) * (i % 3 == 0 ? 40 : i % 3 == 1 ? 1 : 0.05);
+        for (double& x : t) x = u(rng) * (i % 2 ? 3 : 200);
+        Affine a;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) a.m[r][c] = q16_16::from_raw(static_cast<std::int32_t>(std::lround(m[r][c] * 65536)));
+        a.t = {q16_16::from_raw(static_cast<std::int32_t>(std::lround(t[0] * 65536))), q16_16::from_raw(static_cast<std::int32_t>(std::lround(t[1] * 65536))),
+               q16_16::from_raw(static_cast<std::int32_t>(std::lround(t[2] * 65536)))};
+        // The quantised matrix, inverted in double (cofactors over the determinant).
+        double q[3][3], qt[3];
+        for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) q[r][c] = a.m[r][c].raw / 65536.0;
+            qt[r] = (r == 0 ? a.t.x : r == 1 ? a.t.y : a.t.z).raw / 65536.0;
+        }
+        double cof[3][3];
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+                cof[r][c] = q[(r + 1) % 3][(c + 1) % 3] * q[(r + 2) % 3][(c + 2) % 3] - q[(r + 1) % 3][(c + 2) % 3] * q[(r + 2) % 3][(c + 1) % 3];
+        const double det = q[0][0] * cof[0][0] + q[0][1] * cof[0][1] + q[0][2] * cof[0][2];
+        if (std::fabs(det) < 1e-6) continue;
+        double e[3];
+        for (int k = 0; k < 3; ++k) e[k] = -(cof[0][k] * qt[0] + cof[1][k] * qt[1] + cof[2][k] * qt[2]) / det;
+        const ObjectEye eye = object_eye(a, true);
+        ASSERT_TRUE(eye.known);
+        ASSERT_EQ(eye.corner, det < 0 ? 1 : -1) << i;
+        const double dist = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        if (dist * 65536 >= std::ldexp(1.0, 30)) continue;  // moved along its ray (see object_eye)
+        for (int k = 0; k < 3; ++k) {
+            const double got = (det < 0 ? -eye.v[k] : eye.v[k]) * 2 / 65536.0;
+            const double err = std::fabs(got - e[k]) * 65536, bound = std::max(4.0, dist * 65536 * std::ldexp(1.0, -12));
+            worst = std::max(worst, err / bound);
+            ASSERT_LE(err, bound) << i << " " << k << " " << got << " " << e[k];
+        }
+        // Orthographic: the direction M^-1 ẑ, positive multiple of the adjugate's column (det's sign folded in).
+        const ObjectEye dir = object_eye(a, false);
+        ASSERT_EQ(dir.corner, 0);
+        const double want[3] = {cof[2][0] / det * (det < 0 ? -1 : 1), cof[2][1] / det * (det < 0 ? -1 : 1), cof[2][2] / det * (det < 0 ? -1 : 1)};
+        const double dot = want[0] * dir.v[0] + want[1] * dir.v[1] + want[2] * dir.v[2];
+        const double len_w = std::sqrt(want[0] * want[0] + want[1] * want[1] + want[2] * want[2]);
+        const double len_v = std::sqrt(double(dir.v[0]) * dir.v[0] + double(dir.v[1]) * dir.v[1] + double(dir.v[2]) * dir.v[2]);
+        ASSERT_GT(dot / (len_w * len_v), 1 - 1e-6) << i;
+    }
+    std::printf("object_eye: worst error %.3f of its bound\n", worst);
+    // A singular transform: no face faces the eye.
+    const ObjectEye none = object_eye(Affine{}, true);
+    EXPECT_TRUE(none.known);
+    EXPECT_FALSE(none.faces(1 << 30, 0, 0, {q16_16::from_raw(5), q16_16::from_raw(0), q16_16::from_raw(0)}));
+}
+
+// The face test is the sign of the floors' sum Σ floor(n_i·d_i / 4) (what row_dot_raw sums, and what the
+// size-optimised build calls): the exact-sum form the other builds take must agree everywhere, also where
+// the sum is within a few units of zero.
+TEST(Culling, FaceTestIsTheFloorsSign) {
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<std::int32_t> big(-(1 << 30), 1 << 30), small(-6, 6);
+    int near_zero = 0;
+    for (int i = 0; i < 400000; ++i) {
+        ObjectEye e;
+        e.known = true;
+        e.corner = i % 3 - 1;
+        for (auto& x : e.v) x = i % 4 == 0 ? small(rng) : big(rng) / 2;
+        const std::int32_t n[3] = {i % 5 == 0 ? small(rng) : big(rng), i % 7 == 0 ? small(rng) : big(rng), small(rng)};
+        const Vec3<q16_16> p{q16_16::from_raw(i % 4 == 0 ? small(rng) : static_cast<std::int32_t>(rng())), q16_16::from_raw(small(rng)), q16_16::from_raw(big(rng))};
+        const std::int32_t d[3] = {e.v[0] + e.corner * (p.x.raw >> 1), e.v[1] + e.corner * (p.y.raw >> 1), e.v[2] + e.corner * (p.z.raw >> 1)};
+        const bool want = detail::row_dot_raw(n[0], n[1], n[2], d[0], d[1], d[2], 0, 2) > 0;
+        const std::int64_t s = detail::mul_wide(n[0], d[0]) + detail::mul_wide(n[1], d[1]) + detail::mul_wide(n[2], d[2]);
+        near_zero += s > 0 && s <= 9;
+        ASSERT_EQ(e.faces(n[0], n[1], n[2], p), want) << i << " sum " << s;
+    }
+    EXPECT_GT(near_zero, 100);  // the cases where the two forms could differ were reached
+}

@@ -71,6 +71,10 @@ std::string lit(const T (&m)[3][3]) {
     return s + "}";
 }
 
+std::string lit(const ObjectEye& e) {
+    return "{{" + std::to_string(e.v[0]) + ", " + std::to_string(e.v[1]) + ", " + std::to_string(e.v[2]) + "}, " + std::to_string(e.corner) + ", " + (e.known ? "true" : "false") + "}";
+}
+
 const char* shading_name(glint::Shading s) {
     return s == glint::Shading::flat ? "glint::Shading::flat" : s == glint::Shading::phong ? "glint::Shading::phong" : "glint::Shading::gouraud";
 }
@@ -201,13 +205,14 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
         h << "};\ninline constexpr std::uint16_t index_" << i << "[] = {";
         for (std::size_t k = 0; k < o.index.size(); ++k) h << (k % 24 == 0 ? "\n    " : " ") << o.index[k] << ",";
         h << "\n};\n";
-        // Drawn flat: the face normals, and no vertex normals (never read); else the normals only.
-        if (o.core_shading() == glint::Shading::flat) {
+        // Drawn flat or culled: the face normals (flat shading's, and the planes back faces are culled by);
+        // drawn flat, no vertex normals (never read).
+        if (o.core_shading() == glint::Shading::flat || o.desc->cull_backfaces) {
             h << "inline constexpr glint::Vec3<glint::q2_30> face_normals_" << i << "[] = {\n";
             for (const auto& v : o.face_normals) h << "    " << lit(v) << ",\n";
             h << "};\n\n";
-            continue;
         }
+        if (o.core_shading() == glint::Shading::flat) continue;
         const bool per_vertex = !o.vertex_normals.empty();
         const auto& normals = per_vertex ? o.vertex_normals : o.corner_normals;
         h << "inline constexpr glint::Vec3<glint::q2_30> normals_" << i << "[] = {\n";
@@ -231,7 +236,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
       << ", .phong = " << feat.phong << ",\n                                             .depth_test = " << feat.depth_test
       << ", .perspective_correct = " << feat.perspective_correct << ", .clipping = " << feat.clipping
       << ", .wide_triangles = " << feat.wide_triangles << ",\n                                             .normalize_normals = " << feat.normalize_normals
-      << ", .phong_directional = " << feat.phong_directional << "};\n";
+      << ", .phong_directional = " << feat.phong_directional << ", .derive_culling = false};\n";
     const Projection& p = ps.projection;
     h << "    static constexpr glint::Projection projection{" << p.perspective << ", " << lit(p.sx) << ", " << lit(p.sy)
       << ",\n                                                " << lit(p.near) << ", " << lit(p.far) << "};\n";
@@ -266,7 +271,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
         const std::string data = n + "_data::", k = std::to_string(i);
         h << "        {{" << data << "positions_" << i << ", " << o.positions.size() << ", " << data << "index_" << i << ", "
           << o.index.size() / 3 << ", " << normal_count << ", " << (flat ? "nullptr" : data + "normals_" + k) << ", "
-          << (flat || per_vertex ? "nullptr" : data + "normal_index_" + k) << ", " << (flat ? data + "face_normals_" + k : "nullptr")
+          << (flat || per_vertex ? "nullptr" : data + "normal_index_" + k) << ", " << (flat || o.desc->cull_backfaces ? data + "face_normals_" + k : "nullptr")
           << "},\n         {" << lit(o.material.ka)
           << ",\n          " << lit(o.material.kd) << ",\n          " << lit(o.material.ks)
           << ",\n          "
@@ -283,7 +288,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
         h << "        {";
         for (std::size_t i = 0; i < f.objects.size(); ++i)
             h << (i ? ",\n         " : "") << "{{" << lit(f.objects[i].model_view.m) << ", " << lit(f.objects[i].model_view.t) << "},\n          {"
-              << lit(f.objects[i].normal_matrix.m) << "}}";
+              << lit(f.objects[i].normal_matrix.m) << "},\n          " << lit(object_eye(f.objects[i].model_view, f.projection.perspective)) << "}";
         h << "},\n";
     }
     h << "    };\n};\n";

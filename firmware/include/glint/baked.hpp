@@ -32,6 +32,7 @@ struct BakedObject {
 struct BakedPose {
     Affine model_view;
     NormalMatrix normal_matrix;
+    ObjectEye eye;  // object_eye(model_view, projection.perspective), for culling (Features::derive_culling is off)
 };
 
 namespace detail {
@@ -44,6 +45,7 @@ constexpr RenderObject baked_object(int i, int f) {
     ro.mesh = o.mesh;
     ro.model_view = pose.model_view;
     ro.normal_matrix = pose.normal_matrix;
+    ro.eye = &pose.eye;
     ro.material = &o.material;
     ro.shading = o.shading;
     ro.cull_backfaces = o.cull_backfaces;

@@ -34,6 +34,10 @@ struct Features {
     bool phong_directional = true;    // Phong shading's own path when every light is directional (render.hpp);
                                       // off: every Phong pixel goes through illuminate() with exact weights.
                                       // The baker turns it off for scenes with positional lights (never taken)
+    bool derive_culling = true;       // what back-face culling needs (geometry.hpp), derived where the object
+                                      // or its mesh lacks it: the object-space eye (object_eye) and the face
+                                      // planes (from the corners); off: the baker supplies both (baked poses
+                                      // carry the eye, culled meshes their face normals), neither compiled in
 
     constexpr bool specular() const { return phong_specular || blinn_specular; }
     friend constexpr bool operator==(const Features&, const Features&) = default;

@@ -15,9 +15,14 @@
 //   - Viewport: X = 8W·(1 + x_c/w), Y = 8H·(1 - y_c/w) in sub-pixels (4 fraction bits), rounded once.
 //     Depth: z = far·(d - near) / (d·(far - near)) (perspective; affine in screen space, so it interpolates
 //     linearly) or (d - near) / (far - near) (orthographic), as 16 bits.
-//   - Back faces (seen from the eye, by the view-space winding) are culled when asked (render.hpp): a
-//     triangle that needs no clipping by its snapped screen winding, which in front of the eye is the
-//     view-space one; one that does by its plane: with perspective it faces away when N·P0 >= 0.
+//   - Back faces are culled when asked (render.hpp) from the mesh alone, before any of a triangle's vertices
+//     is transformed: the eye is brought into the object's space once per object and frame (object_eye: the
+//     point the model-view transform takes to the view-space origin, or with an orthographic projection the
+//     direction it takes to +z), and a triangle faces away when the eye is on or behind the plane of its
+//     face normal (counter-clockwise front, as the mesh's winding; a mirroring transform reverses it). That
+//     is the view-space winding test done in object space, so the vertices of back faces (about half of a
+//     closed mesh's) are never transformed. A front face whose snapped screen triangle comes out reversed (an
+//     edge-on sliver) is drawn in that winding; both renderers share the test (for_each_screen_triangle).
 //   - Costs: per vertex three divisions, 32-bit ones whenever the values allow (on screen they do): two for
 //     the screen position, one for the depth (screen_depth), which is then within 4.5 of the exact 16-bit
 //     value (render.hpp maps each vertex once, and takes the depth only of vertices of drawn triangles); per triangle the screen winding (or, clipped, a 64-bit cross product) for
@@ -29,6 +34,7 @@
 #include "glint/detail/integer.hpp"
 #include "glint/fixed.hpp"
 #include "glint/raster.hpp"
+#include "glint/transform.hpp"
 #include "glint/vec3.hpp"
 
 namespace glint {
@@ -128,16 +134,21 @@ GLINT_INLINE_UNLESS_SIZE constexpr std::int64_t round_div(std::int64_t q, std::i
         const auto q32 = static_cast<std::int32_t>(q), r32 = static_cast<std::int32_t>(r);
         return q32 >= 0 ? (q32 + r32 / 2) / r32 : -((-q32 + r32 / 2) / r32);
     }
-    return q >= 0 ? (q + r / 2) / r : -((-q + r / 2) / r);
+    const bool negative = q < 0;  // (one division for both signs: the smaller code)
+    const std::int64_t v = ((negative ? -q : q) + (r >> 1)) / r;
+    return negative ? -v : v;
 }
 
 }  // namespace detail
 
 // Inside the view volume: on the inner side of all six planes (near, far, the guard band's four).
 constexpr bool in_view_volume(const Projection& p, const ClipPoint& c) {
-    // plane_distance() >= 0 for all six, with the guard band's bound formed once (once per vertex).
+    // plane_distance() >= 0 for all six, with the guard band's bound g formed once (once per vertex). Each
+    // two-sided bound as one unsigned comparison: a <= v <= b exactly when v - a <= b - a as unsigned, for a
+    // <= b (near <= far, validate.hpp; g >= 0 once d >= near > 0, or w = 1).
     const std::int64_t g = guard_band * c.w;
-    return c.d >= p.near.raw && c.d <= p.far.raw && c.x <= g && -c.x <= g && c.y <= g && -c.y <= g;
+    auto within = [](std::int64_t v, std::int64_t a, std::int64_t b) { return static_cast<std::uint64_t>(v - a) <= static_cast<std::uint64_t>(b - a); };
+    return within(c.d, p.near.raw, p.far.raw) && g >= 0 && within(c.x, -g, g) && within(c.y, -g, g);
 }
 
 // Clips a triangle to the view volume; writes the polygon's vertices (at most 9) and returns their count
@@ -220,5 +231,110 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int wi
     if constexpr (Depth) s.z = screen_depth(p, c.d);
     return s;
 }
+
+// The eye in an object's own space, for culling back faces from the mesh (see the conventions above), in
+// the form the test per face takes: a face with normal n and first corner p0 faces the eye when n · (v +
+// corner · p0 / 2) > 0. With perspective v = E / 2 and corner = -1, that is n · (E - p0) > 0 (E the eye's
+// position in q16_16 units), or where the transform mirrors (reversing windings) v = -E / 2 and corner = 1;
+// orthographic, v is the direction towards the viewer (any positive scale) and corner = 0; a singular
+// transform (every face edge-on) has v = 0 and corner = 0: no face faces the eye.
+struct ObjectEye {
+    std::int32_t v[3] = {};
+    std::int32_t corner = 0;  // the corner's weight: -1 or 1 (a point), 0 (a direction)
+    bool known = false;       // false: not computed; render() derives it (Features::derive_culling)
+    friend constexpr bool operator==(const ObjectEye&, const ObjectEye&) = default;
+
+    // Whether a face with normal n (|n_i| <= 2^30, any positive scale) and first corner p0 faces the eye:
+    // the three products n_i · d_i (below 2^61: |v| < 2^30, and the corner halved is within 2^30 too), each
+    // taken as floor(p / 4) before the sum, as transform.hpp's row_dot_raw sums them, have a positive sum:
+    // where size comes first by that function itself (already in every image); else from the exact sum S
+    // and R = Σ (p mod 4), from the products' low bits, since the floors sum to (S - R) / 4. (Against S > 0
+    // the sign differs only for 0 < S <= 9: the eye within 2^-42 units of the plane.)
+    [[gnu::always_inline]] constexpr bool faces(std::int32_t nx, std::int32_t ny, std::int32_t nz, const Vec3<q16_16>& p0) const {
+        const std::int32_t dx = v[0] + corner * (p0.x.raw >> 1), dy = v[1] + corner * (p0.y.raw >> 1), dz = v[2] + corner * (p0.z.raw >> 1);
+        if constexpr (detail::optimise_size) {
+            return detail::row_dot_raw(dx, dy, dz, nx, ny, nz, 0, 2) > 0;  // (saturated: the sign kept)
+        } else {
+            const std::int64_t sum = detail::mul_wide(nx, dx) + detail::mul_wide(ny, dy) + detail::mul_wide(nz, dz);
+            if (sum > 9 || sum <= 0) return sum > 0;  // R <= 9: only a sum of 1 to 9 needs it
+            auto low = [](std::int32_t a, std::int32_t b) { return static_cast<std::int32_t>((static_cast<std::uint32_t>(a) * static_cast<std::uint32_t>(b)) & 3u); };
+            return sum > low(nx, dx) + low(ny, dy) + low(nz, dz);
+        }
+    }
+};
+
+namespace detail {
+// round(2^16 · n / d) for d != 0 and |n|, |d| < 2^63, saturated to ±2^62: the quotient's integer part by one
+// 64-bit division, its 16 fraction bits by long division (n · 2^16 could overflow).
+constexpr std::int64_t div_q16(std::int64_t n, std::int64_t d) {
+    const bool negative = (n < 0) != (d < 0);
+    const std::uint64_t un = magnitude(n), ud = magnitude(d);
+    std::uint64_t q = un / ud, r = un % ud;
+    if (q >= (std::uint64_t{1} << 46)) return negative ? -(std::int64_t{1} << 62) : std::int64_t{1} << 62;
+    for (int i = 0; i < 17; ++i) {  // 16 fraction bits and one more to round: r < ud < 2^63, so 2r fits
+        r <<= 1;
+        q <<= 1;
+        if (r >= ud) {
+            r -= ud;
+            q |= 1;
+        }
+    }
+    const auto v = static_cast<std::int64_t>((q + 1) >> 1);
+    return negative ? -v : v;
+}
+}  // namespace detail
+
+// The eye of a model-view transform in object space, in fixed point (the same integers on every target, so
+// that the host's renderers and firmware cull the same faces): M^-1 (0 - t) from the adjugate, or for an
+// orthographic projection the adjugate's column M^-1 ẑ. Once per object and frame: divisions, no table.
+constexpr ObjectEye object_eye(const Affine& a, bool perspective) {
+    // Cofactors C[r][c] (indices mod 3), each product halved so the difference fits 64 bits for any input, then
+    // brought below 2^30 together: the adjugate is their transpose, and only their ratios matter.
+    std::int64_t c[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) {
+            const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+            c[r][k] = (detail::mul_wide(a.m[r1][k1].raw, a.m[r2][k2].raw) >> 1) - (detail::mul_wide(a.m[r1][k2].raw, a.m[r2][k1].raw) >> 1);
+        }
+    std::uint64_t big = 0;
+    for (const auto& row : c) big |= detail::max_magnitude(row[0], row[1], row[2]);
+    const int bl = detail::bit_length(big), sh = bl > 30 ? bl - 30 : 0;
+    std::int32_t cn[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) cn[r][k] = static_cast<std::int32_t>(c[r][k] >> sh);
+    // det = Σ m[0][k] C[0][k], each term below 2^61.
+    std::int64_t det = 0;
+    for (int k = 0; k < 3; ++k) det += detail::mul_wide(a.m[0][k].raw, cn[0][k]);
+    ObjectEye e;
+    e.known = true;
+    if (det == 0) return e;  // v = 0: nothing faces the eye
+    if (!perspective) {
+        // Front faces have N · M^-1 ẑ > 0 (the winding's sign det(M) and M^-1's 1/det cancel): the column alone.
+        for (int i = 0; i < 3; ++i) e.v[i] = cn[2][i];
+        return e;
+    }
+    // E_i = -Σ_j C[j][i] t_j / det: C in q32, t in q16, det in q48 units, so E in q16_16 is 2^16 times the
+    // integers' ratio. Each sum below 3 · 2^61.
+    const std::int32_t t[3] = {a.t.x.raw, a.t.y.raw, a.t.z.raw};
+    std::int64_t eye[3];
+    for (int i = 0; i < 3; ++i) {
+        std::int64_t n = 0;
+        for (int j = 0; j < 3; ++j) n -= detail::mul_wide(cn[j][i], t[j]);
+        eye[i] = detail::div_q16(n, det);
+    }
+    // Halved, as the face's corner is, so that their difference fits 32 bits (|v| < 2^30). An eye farther
+    // than 2^14 units from the object's origin is first moved along its ray to within that distance (every
+    // component shifted alike): only faces whose plane passes between the two points, all but edge-on to
+    // the eye at that distance, could test otherwise.
+    const int eb = detail::excess_bits(eye[0], eye[1], eye[2], 30);
+    const int halve = eb > 1 ? eb : 1;
+    // Front faces have n · (E - p0) > 0, reversed where the transform mirrors: v = E, corner = -1, or v = -E,
+    // corner = 1.
+    const bool mirrored = det < 0;
+    for (int i = 0; i < 3; ++i) e.v[i] = static_cast<std::int32_t>(mirrored ? -(eye[i] >> halve) : eye[i] >> halve);
+    e.corner = mirrored ? 1 : -1;
+    return e;
+}
+
 
 }  // namespace glint

@@ -52,6 +52,7 @@ struct RenderObject {
     Shading shading = Shading::gouraud;
     bool cull_backfaces = true;
     bool perspective_correct = false;
+    const ObjectEye* eye = nullptr;  // object_eye(model_view, perspective), when known (baked poses carry it); null: derived
 };
 
 // What is drawn into: the whole frame, or one band of it. A band is rows [row_begin, row_begin +
@@ -68,9 +69,10 @@ struct RenderTarget {
 // One entry per mesh vertex, supplied by the caller: 32 bytes.
 struct VertexScratch {
     enum Flag : std::uint8_t {
-        inside = 1,     // within the view volume: a triangle of three such vertices needs no clipping
-        has_depth = 2,  // screen.z is set: once per frame, when a triangle drawn first needs it
-        lit = 4,        // colour is set (likewise)
+        inside = 1,       // within the view volume: a triangle of three such vertices needs no clipping
+        has_depth = 2,    // screen.z is set: once per frame, when a triangle drawn first needs it
+        lit = 4,          // colour is set (likewise)
+        transformed = 8,  // position (and screen, when inside) are set (likewise); no flag: not yet this frame
     };
     Vec3<q16_16> position;    // view space (clip-space w follows from it: -z with perspective)
     ScreenVertex screen;      // snapped, when inside; its depth once has_depth
@@ -273,41 +275,61 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 
 }  // namespace detail
 
-// The geometry stage for one mesh: transforms every vertex into view space (scratch), culls back faces,
-// clips to the view volume and snaps to the screen. For each resulting screen triangle calls
-// fn(source_triangle, face_normal, clip, screen), where clip[k] carries vertex k's weights of the source
-// triangle's corners and its w, and face_normal is the unit normal of the triangle's plane (zero unless
-// need_face_normal). A triangle cut by clipping yields several screen triangles, one after the
-// other. Only triangles reaching rows [row_begin, row_end) are handed on (a band); vertices_ready: scratch
-// already holds this frame's vertices; bands (optional, one per triangle): noted when the vertices are
-// computed, read when they are ready (see TriangleBands). The reference renderer walks the same triangles,
-// so both cover the same pixels.
+// The geometry stage for one mesh: culls back faces (from the mesh: geometry.hpp), transforms the vertices of
+// the others into view space (scratch, each vertex once), clips to the view volume and snaps to the screen.
+// For each resulting screen triangle calls fn(source_triangle, face_normal, clip, screen), where clip[k]
+// carries vertex k's weights of the source triangle's corners and its w, and face_normal is the unit normal
+// of the triangle's plane (zero unless need_face_normal). A triangle cut by clipping yields several screen
+// triangles, one after the other. Only triangles reaching rows [row_begin, row_end) are handed on (a band);
+// vertices_ready: scratch already holds this frame's vertices; bands (optional, one per triangle): noted
+// when the vertices are computed, read when they are ready (see TriangleBands). eye: the object-space eye
+// (object_eye(model_view, proj.perspective)); unset, it is derived here, as the face planes of a mesh without
+// face normals are (unless !F.derive_culling: then nothing is culled). The reference renderer walks the same triangles, so both cover the same pixels.
 // (Bands: TriangleBands*, or std::nullptr_t when not given: then the code for them is not compiled in.)
 template <Features F = all_features, typename Fn, typename Bands = std::nullptr_t>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
                                         bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn,
-                                        bool vertices_ready = false, int row_begin = 0, int row_end = 1 << 20, Bands bands = nullptr) {
+                                        bool vertices_ready = false, int row_begin = 0, int row_end = 1 << 20, Bands bands = nullptr,
+                                        const ObjectEye* given_eye = nullptr) {
     constexpr bool with_bands = std::is_same_v<Bands, TriangleBands*>;
     static_assert(with_bands || std::is_same_v<Bands, std::nullptr_t>, "for_each_screen_triangle: bands is a TriangleBands*");
-    // Per vertex: view space, and for vertices inside the view volume their screen position, once (not again
-    // when the caller says scratch already holds them: the later bands of a frame).
-    for (std::uint32_t i = 0; i < mesh.vertex_count && !vertices_ready; ++i) {
-        VertexScratch& s = scratch[i];
-        s.position = apply(model_view, mesh.positions[i]);
+    const ObjectEye* eye = given_eye;
+    [[maybe_unused]] ObjectEye derived;  // (unused unless derived: dropped)
+    if constexpr (F.derive_culling) {
+        if (cull_backfaces && eye == nullptr) {
+            derived = object_eye(model_view, proj.perspective);
+            eye = &derived;
+        }
+    }
+    const bool cull = cull_backfaces && eye != nullptr;
+    // A mesh without face normals: each plane's normal from its corners, brought below 2^30.
+    auto faces_by_corners = [eye](const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) __attribute__((noinline)) {  // (rare: a call)
+        const detail::TriangleCross c = detail::triangle_cross(p0, p1, p2);
+        const int sh = detail::excess_bits(c.x, c.y, c.z, 30);
+        return eye->faces(static_cast<std::int32_t>(c.x >> sh), static_cast<std::int32_t>(c.y >> sh), static_cast<std::int32_t>(c.z >> sh), p0);
+    };
+    // View space, and for a vertex inside the view volume its screen position (the depth later, for drawn
+    // triangles only).
+    auto transform = [&](VertexScratch& s, const Vec3<q16_16>& p) __attribute__((always_inline)) {
+        s.position = apply(model_view, p);
         const ClipPoint c = clip_point(proj, s.position);
         const bool inside = in_view_volume(proj, c);
-        s.flags = inside ? VertexScratch::inside : 0;  // neither lit nor with its depth yet
-        if (inside) s.screen = to_screen<false>(proj, c, width, height);  // the depth later, for drawn triangles only
+        s.flags = VertexScratch::transformed | (inside ? VertexScratch::inside : 0);
+        if (inside) s.screen = to_screen<false>(proj, c, width, height);
+    };
+    // Vertices are transformed when a triangle that is drawn first needs them, none of a back face's alone (the
+    // later bands of a frame find them in scratch); where size comes first, all of them here (the same values,
+    // in less code).
+    constexpr bool lazy = !detail::optimise_size;
+    for (std::uint32_t i = 0; i < mesh.vertex_count && !vertices_ready; ++i) {
+        if constexpr (lazy) scratch[i].flags = 0;
+        else transform(scratch[i], mesh.positions[i]);
     }
     // Wholly above or below the rows being drawn (a band): nothing more to do with that triangle.
     const std::int32_t lo = 16 * row_begin - 8, hi = 16 * row_end + 8;
     auto outside_rows = [lo, hi](std::int32_t y0, std::int32_t y1, std::int32_t y2) {
         return (y0 >= hi && y1 >= hi && y2 >= hi) || (y0 < lo && y1 < lo && y2 < lo);
     };
-    // Inside the view volume |x_c|, |y_c| <= 8w (the guard band), so a vertex lies within [-56, 72] times the
-    // frame's width (height) in sub-pixels: 128 widths across, below 2^15 for frames up to 255 pixels, where
-    // every difference of two vertices is below 2^15 and the winding's products fit 32 bits.
-    const bool small_frame = width <= 255 && height <= 255;
     // An unclipped triangle's vertices are its corners: identity weights, set once (only w changes).
     ClipVertex unclipped[3];
     for (int k = 0; k < 3; ++k) unclipped[k].b[k] = q2_30::one();
@@ -322,7 +344,31 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         if constexpr (with_bands) {
             if (read_bands && (bands[t].first > band_last || bands[t].last < band_first)) continue;
         }
-        VertexScratch* v[3] = {&scratch[mesh.index[3 * t]], &scratch[mesh.index[3 * t + 1]], &scratch[mesh.index[3 * t + 2]]};
+        const std::uint16_t* const idx = &mesh.index[3 * t];
+        if (cull) {
+            const Vec3<q16_16>& p0 = mesh.positions[idx[0]];
+            bool front = true;  // (without face normals or the code to form them: drawn)
+            if (mesh.face_normals != nullptr) {
+                const Vec3<q2_30>& n = mesh.face_normals[t];
+                front = eye->faces(n.x.raw, n.y.raw, n.z.raw, p0);
+            } else if constexpr (F.derive_culling) {
+                front = faces_by_corners(p0, mesh.positions[idx[1]], mesh.positions[idx[2]]);
+            }
+            if (!front) {
+                if constexpr (with_bands) {
+                    if (note_bands) bands[t] = {255, 0};  // in no band
+                }
+                continue;
+            }
+        }
+        VertexScratch* v[3];
+        for (int k = 0; k < 3; ++k) {
+            VertexScratch& s = scratch[idx[k]];
+            if constexpr (lazy) {
+                if (s.flags == 0) transform(s, mesh.positions[idx[k]]);
+            }
+            v[k] = &s;
+        }
         const Vec3<q16_16>&p0 = v[0]->position, &p1 = v[1]->position, &p2 = v[2]->position;
         const bool inside = (v[0]->flags & v[1]->flags & v[2]->flags & VertexScratch::inside) != 0;  // the common case: no clipping
         if constexpr (with_bands) {
@@ -338,41 +384,19 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
                 bands[t] = b;
             }
         }
-        if (inside) {
-            // In front of the eye (w > 0) the snapped screen triangle has the view-space winding, mirrored by
-            // the y-down screen: a front face has negative area there. Two 32 x 32-bit products instead of the
-            // 64-bit cross product; zero area (degenerate, or edge-on after snapping) draws nothing anyway.
-            const ScreenVertex &a = v[0]->screen, &b = v[1]->screen, &c = v[2]->screen;
-            const std::int32_t ux = b.x - a.x, uy = b.y - a.y, wx = c.x - a.x, wy = c.y - a.y;  // |.| < 2^21
-            // On screen every difference is within (-2^15, 2^15), and the products fit 32 bits: tested at once,
-            // as each difference plus 2^15 below 2^16 (unsigned, so negative ones fail too); in a frame of at
-            // most 255 pixels each way always (small_frame). (Where a 32 x 32 -> 64-bit product is one
-            // instruction, the test would cost more than it saves; and when optimising for size, the library's
-            // products alone are smaller, unless the frame is small.)
-            constexpr std::uint32_t lim = 1u << 15;
-            auto off = [](std::int32_t d) { return static_cast<std::uint32_t>(d) + lim; };
-            const bool small = !detail::has_long_multiply &&
-                               (small_frame || (!detail::optimise_size && (off(ux) | off(uy) | off(wx) | off(wy)) < 2 * lim));
-            const std::int64_t area = small ? std::int64_t{ux * wy - wx * uy} : std::int64_t{ux} * wy - std::int64_t{wx} * uy;
-            if (area == 0 || (cull_backfaces && area > 0)) continue;
-            if (outside_rows(a.y, b.y, c.y)) continue;  // wholly above or below the rows drawn (a band)
+        // Wholly above or below the rows drawn (a band): skipped here, before the triangle's setup; the
+        // rasterizer would draw none of its rows either (so not compiled where size comes first, without bands).
+        if constexpr (with_bands || !detail::optimise_size) {
+            if (inside && outside_rows(v[0]->screen.y, v[1]->screen.y, v[2]->screen.y)) continue;
         }
         if constexpr (!F.clipping) {
             if (!inside) continue;  // cannot happen in a scene baked without clipping
         }
         Vec3<q2_30> face{};
-        if (!inside || need_face_normal) {
+        if (need_face_normal) {
             const detail::TriangleCross cross = detail::triangle_cross(p0, p1, p2);
             if (cross.x == 0 && cross.y == 0 && cross.z == 0) continue;  // degenerate
-            if (cull_backfaces && !inside) {
-                // Only the sign matters: the cross product brought below 2^30, then its dot with P0 (perspective)
-                // or its z (orthographic).
-                const int sh = detail::excess_bits(cross.x, cross.y, cross.z, 30);
-                const std::int64_t cx = cross.x >> sh, cy = cross.y >> sh, cz = cross.z >> sh;
-                const std::int64_t facing = proj.perspective ? cx * (p0.x.raw >> 2) + cy * (p0.y.raw >> 2) + cz * (p0.z.raw >> 2) : -cz;
-                if (facing >= 0) continue;
-            }
-            if (need_face_normal) face = detail::normalize_raw<q2_30, false>(cross.x, cross.y, cross.z, 0).direction;
+            face = detail::normalize_raw<q2_30, false>(cross.x, cross.y, cross.z, 0).direction;
         }
         if (inside) {
             if constexpr (F.depth_test) {
@@ -602,7 +626,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 });
             }
         }
-    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands);
+    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands, obj.eye);
 }
 
 }  // namespace glint

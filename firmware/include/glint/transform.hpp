@@ -31,8 +31,14 @@ namespace detail {
 // One row of a matrix times a vector, on raw 32-bit values: one function for every format (at -Os one copy).
 GLINT_INLINE_UNLESS_SIZE constexpr std::int32_t row_dot_raw(std::int32_t a, std::int32_t b, std::int32_t c, std::int32_t x, std::int32_t y,
                                                             std::int32_t z, std::int64_t offset_raw, int shift) {
-    // Each product >> 2 first, so three of them cannot overflow whatever the inputs (as in dot()).
-    const std::int64_t s = (mul_wide(a, x) >> 2) + (mul_wide(b, y) >> 2) + (mul_wide(c, z) >> 2);
+    // Each product >> 2 first, so three of them cannot overflow whatever the inputs (as in dot()). (A loop:
+    // where size comes first one product's code, elsewhere unrolled.)
+    const std::int32_t m[3] = {a, b, c}, v[3] = {x, y, z};
+    std::int64_t s = 0;
+#if !defined(__OPTIMIZE_SIZE__)
+#pragma GCC unroll 3
+#endif
+    for (int i = 0; i < 3; ++i) s += mul_wide(m[i], v[i]) >> 2;
     return saturate<std::int32_t>(round_shift(s, shift - 2) + offset_raw);
 }
 template <typename Out, typename MatT, typename InT>

@@ -112,6 +112,13 @@ constexpr wide_t<R> mul_rep(R a, R b) {
 // Clamps a wide value into the range of T (saturation instead of wrap-around).
 template <typename T, typename W>
 constexpr T saturate(W v) {
+    if constexpr (std::is_signed_v<T> && std::is_signed_v<W> && sizeof(W) > sizeof(T)) {
+        // In range exactly when the value survives the (modular) conversion: one comparison of the high
+        // word with the low one's sign, the common case.
+        const auto t = static_cast<T>(v);
+        if (static_cast<W>(t) == v) return t;
+        return v < 0 ? std::numeric_limits<T>::min() : std::numeric_limits<T>::max();
+    }
     if (v > static_cast<W>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
     if constexpr (std::is_signed_v<W>) {
         if (v < static_cast<W>(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
