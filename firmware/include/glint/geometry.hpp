@@ -25,8 +25,10 @@
 //     edge-on sliver) is drawn in that winding; both renderers share the test (for_each_screen_triangle).
 //   - Costs: per vertex three divisions, 32-bit ones whenever the values allow (on screen they do): two for
 //     the screen position, one for the depth (screen_depth), which is then within 4.5 of the exact 16-bit
-//     value (render.hpp maps each vertex once, and takes the depth only of vertices of drawn triangles); per triangle the screen winding (or, clipped, a 64-bit cross product) for
-//     culling. Clipping costs divisions only for the edges it cuts.
+//     value (render.hpp maps each vertex once, only vertices of faces that are not culled, and takes the
+//     depth only of vertices of drawn triangles); per triangle three 32 x 32-bit products for culling (and
+//     per object and frame object_eye's divisions, unless baked). Clipping costs divisions only for the
+//     edges it cuts.
 #pragma once
 
 #include <cstdint>

@@ -11,8 +11,9 @@
 //     (and Features::phong_directional), normal and position are read from exact planes (raster.hpp's
 //     AttributePlanes) and the model is detail::DirectionalPhong (illumination.hpp); otherwise exact
 //     weights per pixel and illuminate().
-//   - Back faces: an unclipped triangle by its snapped screen winding (two 32 x 32-bit products), a clipped
-//     one by its view-space plane (geometry.hpp).
+//   - Back faces: by the face's plane against the eye in object space (geometry.hpp ObjectEye), three 32 x
+//     32-bit products per triangle before any of its vertices is transformed; the vertices of back faces
+//     alone are never transformed (VertexScratch::transformed).
 //   - Interpolation is linear in screen space (the lecture's); with perspective_correct the weights are
 //     corrected by 1/w per pixel (one 64-bit division per pixel).
 //   - Buffers belong to the caller: the frame, the 16-bit depth buffer (may be null: no depth test) and one
