@@ -385,7 +385,6 @@ TEST(Culling, ObjectEyeIsTheInverseTransformsImageOfTheOrigin) {
         double e[3];
         for (int k = 0; k < 3; ++k) e[k] = -(cof[0][k] * qt[0] + cof[1][k] * qt[1] + cof[2][k] * qt[2]) / det;
         const ObjectEye eye = object_eye(a, true);
-        ASSERT_TRUE(eye.known);
         ASSERT_EQ(eye.corner, det < 0 ? 1 : -1) << i;
         const double dist = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
         if (dist * 65536 >= std::ldexp(1.0, 30)) continue;  // moved along its ray (see object_eye)
@@ -407,7 +406,7 @@ TEST(Culling, ObjectEyeIsTheInverseTransformsImageOfTheOrigin) {
     std::printf("object_eye: worst error %.3f of its bound\n", worst);
     // A singular transform: no face faces the eye.
     const ObjectEye none = object_eye(Affine{}, true);
-    EXPECT_TRUE(none.known);
+    EXPECT_EQ(none.corner, 0);
     EXPECT_FALSE(none.faces(1 << 30, 0, 0, {q16_16::from_raw(5), q16_16::from_raw(0), q16_16::from_raw(0)}));
 }
 
@@ -420,7 +419,6 @@ TEST(Culling, FaceTestIsTheFloorsSign) {
     int near_zero = 0;
     for (int i = 0; i < 400000; ++i) {
         ObjectEye e;
-        e.known = true;
         e.corner = i % 3 - 1;
         for (auto& x : e.v) x = i % 4 == 0 ? small(rng) : big(rng) / 2;
         const std::int32_t n[3] = {i % 5 == 0 ? small(rng) : big(rng), i % 7 == 0 ? small(rng) : big(rng), small(rng)};

@@ -72,7 +72,7 @@ std::string lit(const T (&m)[3][3]) {
 }
 
 std::string lit(const ObjectEye& e) {
-    return "{{" + std::to_string(e.v[0]) + ", " + std::to_string(e.v[1]) + ", " + std::to_string(e.v[2]) + "}, " + std::to_string(e.corner) + ", " + (e.known ? "true" : "false") + "}";
+    return "{{" + std::to_string(e.v[0]) + ", " + std::to_string(e.v[1]) + ", " + std::to_string(e.v[2]) + "}, " + std::to_string(e.corner) + "}";
 }
 
 const char* shading_name(glint::Shading s) {

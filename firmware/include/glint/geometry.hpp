@@ -243,7 +243,6 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int wi
 struct ObjectEye {
     std::int32_t v[3] = {};
     std::int32_t corner = 0;  // the corner's weight: -1 or 1 (a point), 0 (a direction)
-    bool known = false;       // false: not computed; render() derives it (Features::derive_culling)
     friend constexpr bool operator==(const ObjectEye&, const ObjectEye&) = default;
 
     // Whether a face with normal n (|n_i| <= 2^30, any positive scale) and first corner p0 faces the eye:
@@ -308,7 +307,6 @@ constexpr ObjectEye object_eye(const Affine& a, bool perspective) {
     std::int64_t det = 0;
     for (int k = 0; k < 3; ++k) det += detail::mul_wide(a.m[0][k].raw, cn[0][k]);
     ObjectEye e;
-    e.known = true;
     if (det == 0) return e;  // v = 0: nothing faces the eye
     if (!perspective) {
         // Front faces have N · M^-1 ẑ > 0 (the winding's sign det(M) and M^-1's 1/det cancel): the column alone.

@@ -283,9 +283,10 @@ constexpr Corner blend_corner(const q2_30 (&w)[3], const Corner (&c)[3]) {
 // of the triangle's plane (zero unless need_face_normal). A triangle cut by clipping yields several screen
 // triangles, one after the other. Only triangles reaching rows [row_begin, row_end) are handed on (a band);
 // vertices_ready: scratch already holds this frame's vertices; bands (optional, one per triangle): noted
-// when the vertices are computed, read when they are ready (see TriangleBands). eye: the object-space eye
-// (object_eye(model_view, proj.perspective)); unset, it is derived here, as the face planes of a mesh without
-// face normals are (unless !F.derive_culling: then nothing is culled). The reference renderer walks the same triangles, so both cover the same pixels.
+// when the vertices are computed, read when they are ready (see TriangleBands). given_eye: the object-space
+// eye (object_eye(model_view, proj.perspective)); null, it is derived here, as the face planes of a mesh
+// without face normals are (unless !F.derive_culling: then nothing is culled). The reference renderer walks
+// the same triangles, so both cover the same pixels.
 // (Bands: TriangleBands*, or std::nullptr_t when not given: then the code for them is not compiled in.)
 template <Features F = all_features, typename Fn, typename Bands = std::nullptr_t>
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
