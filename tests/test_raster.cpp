@@ -431,3 +431,50 @@ TEST(Culling, FaceTestIsTheFloorsSign) {
     }
     EXPECT_GT(near_zero, 100);  // the cases where the two forms could differ were reached
 }
+
+// The face test against the view-space winding it replaces: for random triangles and transforms (uneven
+// and mirroring scales, rotations, translations), perspective and orthographic, a face whose view-space
+// cross product (from the exactly transformed corners, in double) points towards the eye by a clear margin
+// is front, and one pointing away by that margin is not.
+TEST(Culling, FaceTestAgreesWithTheViewSpaceWinding) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int checked = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const bool persp = i % 2 == 0;
+        double m[3][3], t[3];
+        for (auto& row : m)
+            for (double& x : row) x = u(rng) * 2;
+        for (double& x : t) x = u(rng) * 5;
+        t[2] -= 8;  // the object in front of the eye
+        Affine a;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) a.m[r][c] = q16_16::from_raw(static_cast<std::int32_t>(std::lround(m[r][c] * 65536)));
+        a.t = {q16_16::from_raw(static_cast<std::int32_t>(std::lround(t[0] * 65536))), q16_16::from_raw(static_cast<std::int32_t>(std::lround(t[1] * 65536))),
+               q16_16::from_raw(static_cast<std::int32_t>(std::lround(t[2] * 65536)))};
+        Vec3<q16_16> p[3];
+        double w[3][3];  // view space, from the quantised transform
+        for (int k = 0; k < 3; ++k) {
+            const double o[3] = {u(rng), u(rng), u(rng)};
+            p[k] = {q16_16::from_raw(static_cast<std::int32_t>(std::lround(o[0] * 65536))), q16_16::from_raw(static_cast<std::int32_t>(std::lround(o[1] * 65536))),
+                    q16_16::from_raw(static_cast<std::int32_t>(std::lround(o[2] * 65536)))};
+            const double q[3] = {p[k].x.raw / 65536.0, p[k].y.raw / 65536.0, p[k].z.raw / 65536.0};
+            for (int r = 0; r < 3; ++r)
+                w[k][r] = a.m[r][0].raw / 65536.0 * q[0] + a.m[r][1].raw / 65536.0 * q[1] + a.m[r][2].raw / 65536.0 * q[2] +
+                          (r == 0 ? a.t.x : r == 1 ? a.t.y : a.t.z).raw / 65536.0;
+        }
+        const double e1[3] = {w[1][0] - w[0][0], w[1][1] - w[0][1], w[1][2] - w[0][2]}, e2[3] = {w[2][0] - w[0][0], w[2][1] - w[0][1], w[2][2] - w[0][2]};
+        const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (len < 1e-3) continue;
+        // Towards the eye: n · (0 - P0) > 0 (perspective), n · ẑ > 0 (orthographic), relative to |n|·|P0|.
+        const double facing = persp ? -(n[0] * w[0][0] + n[1] * w[0][1] + n[2] * w[0][2]) / (len * std::sqrt(w[0][0] * w[0][0] + w[0][1] * w[0][1] + w[0][2] * w[0][2]))
+                                    : n[2] / len;
+        if (std::fabs(facing) < 1e-3) continue;
+        const Vec3<q2_30> fn = detail::face_normal(p[0], p[1], p[2]);
+        const bool front = object_eye(a, persp).faces(fn.x.raw, fn.y.raw, fn.z.raw, p[0]);
+        ASSERT_EQ(front, facing > 0) << i << (persp ? " perspective" : " orthographic") << " facing " << facing;
+        ++checked;
+    }
+    EXPECT_GT(checked, 15000);
+}
