@@ -478,3 +478,45 @@ TEST(Culling, FaceTestAgreesWithTheViewSpaceWinding) {
     }
     EXPECT_GT(checked, 15000);
 }
+
+// A mesh without face normals culls exactly the faces it culls with them (each formed as face_normal forms
+// MeshView::face_normals), and about half of a random closed-looking cloud of triangles is culled.
+TEST(Culling, MeshWithoutFaceNormalsCullsTheSameFaces) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Vec3<q16_16>> pos(300);
+    for (auto& p : pos)
+        p = {q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536)), q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536)),
+             q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536))};
+    std::vector<std::uint16_t> index;
+    std::vector<Vec3<q2_30>> normals;
+    for (std::size_t t = 0; t < 100; ++t) {
+        index.insert(index.end(), {static_cast<std::uint16_t>(3 * t), static_cast<std::uint16_t>(3 * t + 1), static_cast<std::uint16_t>(3 * t + 2)});
+        normals.push_back(detail::face_normal(pos[3 * t], pos[3 * t + 1], pos[3 * t + 2]));
+    }
+    MeshView mesh{pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), 100};
+    for (int i = 0; i < 50; ++i) {
+        Affine a;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) a.m[r][c] = q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536));
+        a.t = {q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536)), q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536)),
+               q16_16::from_raw(static_cast<std::int32_t>((u(rng) - 6) * 65536))};
+        Projection proj;
+        proj.perspective = i % 2 == 0;
+        auto drawn = [&](const Vec3<q2_30>* face_normals) {
+            MeshView m = mesh;
+            m.face_normals = face_normals;
+            std::vector<VertexScratch> scratch(pos.size());
+            std::vector<std::uint32_t> ts;
+            for_each_screen_triangle(m, a, proj, true, false, 64, 48, scratch.data(),
+                                     [&](std::uint32_t t, const Vec3<q2_30>&, const ClipVertex* const (&)[3], const ScreenVertex (&)[3]) {
+                                         if (ts.empty() || ts.back() != t) ts.push_back(t);
+                                     });
+            return ts;
+        };
+        const auto with = drawn(normals.data()), without = drawn(nullptr);
+        EXPECT_EQ(with, without) << i;
+        EXPECT_GT(with.size(), 20u) << i;
+        EXPECT_LT(with.size(), 80u) << i;
+    }
+}

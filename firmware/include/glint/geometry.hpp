@@ -243,7 +243,6 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int wi
 struct ObjectEye {
     std::int32_t v[3] = {};
     std::int32_t corner = 0;  // the corner's weight: -1 or 1 (a point), 0 (a direction)
-    friend constexpr bool operator==(const ObjectEye&, const ObjectEye&) = default;
 
     // Whether a face with normal n (|n_i| <= 2^30, any positive scale) and first corner p0 faces the eye:
     // the three products n_i · d_i (below 2^61: |v| < 2^30, and the corner halved is within 2^30 too), each

@@ -304,11 +304,11 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         }
     }
     const bool cull = cull_backfaces && eye != nullptr;
-    // A mesh without face normals: each plane's normal from its corners, brought below 2^30.
+    // A mesh without face normals: each one formed from the corners as MeshView::face_normals holds it
+    // (detail::face_normal), so such a mesh culls exactly the faces it would with them.
     auto faces_by_corners = [eye](const Vec3<q16_16>& p0, const Vec3<q16_16>& p1, const Vec3<q16_16>& p2) __attribute__((noinline)) {  // (rare: a call)
-        const detail::TriangleCross c = detail::triangle_cross(p0, p1, p2);
-        const int sh = detail::excess_bits(c.x, c.y, c.z, 30);
-        return eye->faces(static_cast<std::int32_t>(c.x >> sh), static_cast<std::int32_t>(c.y >> sh), static_cast<std::int32_t>(c.z >> sh), p0);
+        const Vec3<q2_30> n = detail::face_normal(p0, p1, p2);
+        return eye->faces(n.x.raw, n.y.raw, n.z.raw, p0);
     };
     // View space, and for a vertex inside the view volume its screen position (the depth later, for drawn
     // triangles only).

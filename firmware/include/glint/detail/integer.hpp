@@ -118,12 +118,13 @@ constexpr T saturate(W v) {
         const auto t = static_cast<T>(v);
         if (static_cast<W>(t) == v) return t;
         return v < 0 ? std::numeric_limits<T>::min() : std::numeric_limits<T>::max();
+    } else {
+        if (v > static_cast<W>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
+        if constexpr (std::is_signed_v<W>) {
+            if (v < static_cast<W>(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
+        }
+        return static_cast<T>(v);
     }
-    if (v > static_cast<W>(std::numeric_limits<T>::max())) return std::numeric_limits<T>::max();
-    if constexpr (std::is_signed_v<W>) {
-        if (v < static_cast<W>(std::numeric_limits<T>::min())) return std::numeric_limits<T>::min();
-    }
-    return static_cast<T>(v);
 }
 
 // round(v / 2^s), halves rounded toward +infinity; s == 0 returns v. Exact for every v that does not overflow
