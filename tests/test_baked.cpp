@@ -171,7 +171,8 @@ std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int fr
 
 }  // namespace
 
-// Band rendering (issue 5): a frame drawn in bands of 16, 32 or 48 rows equals the frame drawn whole, byte for byte.
+// Band rendering (issue 5): a frame drawn in bands of 16, 32 or 48 rows, or of 7 or 13 (any height: raster.hpp),
+// equals the frame drawn whole, byte for byte.
 TEST(Baked, BandsEqualTheWholeFrame) {
     for (int frame = 0; frame < baked_standard::frame_count; ++frame) {
         const std::vector<std::uint8_t> whole = baked_frame<baked_standard>(frame);
@@ -180,6 +181,8 @@ TEST(Baked, BandsEqualTheWholeFrame) {
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 48>(frame, true))) << "frame " << frame << ", triangle bands";
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 32>(frame))) << "frame " << frame;
         EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 48>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 7>(frame))) << "frame " << frame;
+        EXPECT_EQ(whole, (baked_frame_in_bands<baked_standard, 13>(frame, true))) << "frame " << frame << ", triangle bands";
     }
     for (int frame = 0; frame < baked_specular::frame_count; ++frame)
         EXPECT_EQ(baked_frame<baked_specular>(frame), (baked_frame_in_bands<baked_specular, 16>(frame))) << "frame " << frame;
@@ -189,7 +192,7 @@ TEST(Baked, BandsEqualTheWholeFrameForEveryExampleScene) {
     for (const char* name : {"shading_modes", "coarse_highlight", "coloured_lights", "light_spot", "near_plane", "perspective_correct"}) {
         const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + name + ".toml");
         const std::vector<std::uint8_t> whole = runtime_frame<Rgb888>(scene, 1);
-        for (int band : {16, 32, 64}) {
+        for (int band : {16, 32, 64, 5, 11}) {
             EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band)) << name << ", bands of " << band;
             EXPECT_EQ(whole, runtime_frame_in_bands<Rgb888>(scene, 1, band, true)) << name << ", bands of " << band << ", triangle bands";
         }

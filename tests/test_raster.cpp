@@ -146,6 +146,82 @@ TEST(Raster, PlanelessWalkCoversTheSamePixels) {
     EXPECT_GT(drawn, 5000);
 }
 
+// The stepped attributes (raster.hpp: every value is the one at vertex 0's pixel plus whole steps, modulo
+// 2^32): at every drawn pixel within 0.07 raw units of the exact plane through the vertices' values, so
+// rounded within the vertices' range, for random triangles up to the narrow walk's 1023 pixels across,
+// slivers and steep ones (the whole 16-bit range across a pixel) among them; and a triangle drawn in bands
+// of random rows gives each pixel the same values as drawn whole.
+TEST(Raster, SteppedValuesAreWithinTheirBoundOfTheExactPlane) {
+    std::mt19937 rng(41);
+    constexpr int W = 1100;
+    auto uni = [&](std::int32_t lo, std::int32_t hi) { return std::uniform_int_distribution<std::int32_t>(lo, hi)(rng); };
+    struct Sample {
+        int x, y;
+        std::uint32_t a, b;
+    };
+    double worst = 0;
+    long long pixels = 0;
+    for (int t = 0; t < 10000; ++t) {
+        // Size log-uniform from a pixel to 1023 (a few) or 300 (most); positions within the window.
+        const double size = std::exp(std::uniform_real_distribution<double>(0, std::log(t % 50 == 0 ? 1023.0 : 300.0))(rng)) * 16;
+        const std::int32_t ox = uni(0, 16 * W - static_cast<std::int32_t>(size) - 1), oy = uni(0, 16 * W - static_cast<std::int32_t>(size) - 1);
+        const auto s = static_cast<std::int32_t>(size);
+        ScreenVertex v[3];
+        for (auto& p : v) p = {ox + uni(0, s), oy + uni(0, s), 0};
+        if (t % 3 == 0) {  // a sliver: v2 within a sub-pixel or two of the line v0 -> v1
+            const std::int32_t k = uni(0, 1024);
+            v[2] = {v[0].x + static_cast<std::int32_t>((std::int64_t{v[1].x} - v[0].x) * k / 1024) + uni(-2, 2),
+                    v[0].y + static_cast<std::int32_t>((std::int64_t{v[1].y} - v[0].y) * k / 1024) + uni(-2, 2), 0};
+        }
+        std::int32_t values[2][3];
+        for (int k = 0; k < 3; ++k) {
+            values[0][k] = uni(0, 65535);
+            values[1][k] = t % 2 == 0 ? uni(0, 8191) : (k == 0 ? 0 : 65535 * (k - 1));  // colour-sized, or the steepest
+        }
+        const std::int64_t ux = v[1].x - v[0].x, uy = v[1].y - v[0].y, wx = v[2].x - v[0].x, wy = v[2].y - v[0].y;
+        const std::int64_t area = ux * wy - wx * uy;
+        std::vector<Sample> whole;
+        rasterize<2, false, false, false>(v, values, RasterWindow{W, 0, W}, nullptr, [&](const BasicFragment<2>& f) {
+            whole.push_back({f.x, f.y, f.value[0], f.value[1]});
+        });
+        for (const Sample& q : whole) {
+            // The exact value at the pixel's centre: a0 + l1·e1 + l2·e2, the weights by exact cross products.
+            const std::int64_t px = 16 * q.x + 8 - v[0].x, py = 16 * q.y + 8 - v[0].y;
+            const auto l1 = static_cast<long double>(px * wy - py * wx) / area, l2 = static_cast<long double>(ux * py - uy * px) / area;
+            const std::uint32_t got[2] = {q.a, q.b};
+            for (int k = 0; k < 2; ++k) {
+                const long double exact = values[k][0] + l1 * (values[k][1] - values[k][0]) + l2 * (values[k][2] - values[k][0]);
+                const long double value = (static_cast<long double>(got[k]) - 8192) / 16384;
+                const double err = static_cast<double>(std::fabs(value - exact));
+                worst = std::max(worst, err);
+                ASSERT_LE(err, 0.07) << "triangle " << t << " pixel " << q.x << "," << q.y << " attribute " << k;
+                const int lo = std::min({values[k][0], values[k][1], values[k][2]}), hi = std::max({values[k][0], values[k][1], values[k][2]});
+                ASSERT_GE(static_cast<int>(got[k] >> 14), lo);
+                ASSERT_LE(static_cast<int>(got[k] >> 14), hi);
+            }
+        }
+        pixels += static_cast<long long>(whole.size());
+        // The same triangle in bands of a random height: the same pixels with the same values.
+        if (!whole.empty() && t % 4 == 0) {
+            std::vector<Sample> banded;
+            const int band = uni(1, 40);
+            for (int r = 0; r < W; r += band)
+                rasterize<2, false, false, false>(v, values, RasterWindow{W, r, std::min(W, r + band)}, nullptr, [&](const BasicFragment<2>& f) {
+                    banded.push_back({f.x, f.y, f.value[0], f.value[1]});
+                });
+            ASSERT_EQ(banded.size(), whole.size()) << "triangle " << t;
+            for (std::size_t i = 0; i < whole.size(); ++i) {
+                ASSERT_EQ(banded[i].x, whole[i].x);
+                ASSERT_EQ(banded[i].y, whole[i].y);
+                ASSERT_EQ(banded[i].a, whole[i].a) << "triangle " << t << ", bands of " << band;
+                ASSERT_EQ(banded[i].b, whole[i].b) << "triangle " << t << ", bands of " << band;
+            }
+        }
+    }
+    EXPECT_GT(pixels, 3000000);
+    std::printf("stepped values: worst error %.4f raw units over %lld pixels (bound 0.07)\n", worst, pixels);
+}
+
 // Through the whole geometry stage: triangles crossing the near plane, far off screen, behind the camera,
 // huge; nothing overflows and two runs give the same image.
 TEST(Raster, GeometryStageHandlesExtremeTriangles) {

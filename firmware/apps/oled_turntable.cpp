@@ -11,7 +11,7 @@
 //                           so a test can take the screendump; without it the turntable runs for ever.
 //   GLINT_CAPTURE_STEP=1    after every frame: print "FRAME n" and wait for a character on the semihosting
 //                           console (SYS_READC) before the next, so a script can dump each frame in turn.
-//   GLINT_BAND_ROWS=K       render in bands of K rows (a multiple of 16) into two alternating band buffers,
+//   GLINT_BAND_ROWS=K       render in bands of K rows (a multiple of 8) into two alternating band buffers,
 //                           each band sent while the next is drawn (glint/panel/stream.hpp): RAM for two
 //                           bands instead of a frame; the panel shows the same picture.
 // The capture modes need QEMU's -semihosting-config enable=on; the plain demo makes no semihosting call.

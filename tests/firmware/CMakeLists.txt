@@ -23,11 +23,11 @@ find_program(GLINT_ARM_NM arm-none-eabi-nm REQUIRED)
 # What the minimal scene (one directional light, flat, diffuse) must not contain.
 # Nor any normalisation (its normals stay unit in every pose, Features::normalize_normals) or the root's table.
 set(minimal_absent "_data::table_n" "glint::attenuation\\(" "glint::detail::spot_factor" "correct_perspective" "glint::reflect"
-    "glint::clip_triangle" "glint::half_vector" "rasterize_in<3" "rasterize_in<0, true" "normalize_raw" "rsqrt")
+    "glint::clip_triangle" "glint::half_vector" "rasterize_in<3" "glint::detail::blend_geometry" "normalize_raw" "rsqrt")
 # ... and what the full scene (Phong, Phong specular with n = 32 and 100, point and spot lights with a cos^12
 # falloff, attenuation) must contain: the same names, so the check above is not vacuous.
 set(full_present "_data::table_n32" "_data::table_n100" "_data::table_n12" "glint::attenuation\\(" "glint::detail::spot_factor"
-    "glint::reflect" "rasterize_in<0, true" "normalize_raw" "rsqrt")
+    "glint::reflect" "glint::detail::blend_geometry" "normalize_raw" "rsqrt")
 
 # Asserted sizes of glint's code (.text), the issue's targets: the full scene within 12 KB, the minimal one
 # within 2 KB (the image's main counted as glint's code, since the renderer may be inlined into it).

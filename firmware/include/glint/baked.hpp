@@ -114,7 +114,7 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
     }
 }
 
-// Draws frame `frame` in bands of Band rows (a multiple of 16): for each band, its colour and depth rows only
+// Draws frame `frame` in bands of Band rows (any number): for each band, its colour and depth rows only
 // (band_pixels: Band rows of the frame's width; band_depth: as many depths, or null without a depth buffer)
 // are cleared and drawn, then handed to sink(first_row, rows, band_pixels) — to a panel, say. With two band
 // buffers (the second overload) the bands alternate between them, so the sink may still be sending one
@@ -127,7 +127,7 @@ constexpr void clear_baked(const RenderTarget<typename Scene::format>& target) {
 template <typename Scene, int Band, typename Sink, typename Bands = std::nullptr_t>
 constexpr void render_baked_in_bands(int frame, std::uint8_t* const (&band_pixels)[2], std::uint16_t* band_depth,
                                      VertexScratch* scratch, Sink&& sink, Bands triangle_bands = nullptr) {
-    static_assert(Band > 0 && Band % detail::anchor_rows == 0, "render_baked_in_bands: Band must be a multiple of 16 rows");
+    static_assert(Band > 0, "render_baked_in_bands: Band must be at least one row");
     constexpr int bytes = Scene::format::bytes;
     const int f = frame % Scene::frame_count;
     int which = 0;

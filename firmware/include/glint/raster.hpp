@@ -17,26 +17,25 @@
 //   - Interpolation is linear in screen space, as in the lecture: each attribute is a plane over the screen,
 //     stepped down a column from row to row and then along the scanline, one 32-bit addition per attribute
 //     per pixel. Stepped values carry 14 fraction bits below their raw unit and half a unit added (attributes
-//     within 0 .. 2^16 raw units: depth, colours in the pixel format's levels); the walk takes the exact values
-//     again every 16 rows (in the 32-bit walk from each plane kept in 64 bits, 30 fraction bits per
-//     sub-pixel). The steps are rounded once per triangle and a value stays within 0.15 raw units of the
-//     exact one, so rounded to its raw unit it stays within its vertices' range (no clamping per pixel).
-//     Accumulators are unsigned, so the steps wrap without undefined behaviour.
+//     within 0 .. 2^16 raw units: depth, colours in the pixel format's levels). The steps are rounded once
+//     per triangle, and in the 32-bit walk every value is the one at vertex 0's pixel plus whole steps,
+//     modulo 2^32: within 0.07 raw units of the exact one, so rounded to its raw unit it stays within its
+//     vertices' range (no clamping per pixel). Accumulators are unsigned, so the steps wrap without
+//     undefined behaviour.
 //   - Weights (for attributes that are not stepped): λ1 = n1/A, λ2 = n2/A in q2_30, where n1, n2 are twice the
 //     sub-triangles' areas (exact integers, stepped per pixel) and A twice the triangle's; one reciprocal per
 //     triangle, two products per pixel.
 //   - Depth: 16-bit, z = 0 at the near plane, 0xFFFF at the far plane; a pixel is drawn when its z is strictly
 //     less than the stored one. A null depth buffer disables the test.
 //   - Bands: only rows [row_begin, row_end) of the window are drawn, and the depth buffer holds those rows
-//     only; a frame drawn in bands whose first rows are multiples of 16 equals the frame drawn whole, bit for
-//     bit (the stepped values restart from exact ones on rows that are multiples of 16, so every value is a
-//     function of the pixel and the triangle, not of where the walk started).
+//     only; a frame drawn in bands equals the frame drawn whole, bit for bit (every value is a function of
+//     the pixel and the triangle, not of where the walk started).
 //   - Range: the geometry stage clips to a guard band, so |x|, |y| < 2^20 and every product here fits int64.
 //   - Costs per triangle: a reciprocal (one 32-bit division and two Newton steps; none when nothing is
 //     interpolated, as for flat shading without a depth buffer, which steps no plane at all), up to six 32-bit
 //     divisions (the edges) and two scalings per attribute (its steps); per row two edge steps (one edge
-//     after the other, for up to 16 rows) and one multiply-add per attribute, every 16th row the exact values
-//     (two 64-bit products per attribute); per pixel the depth test and one addition per stepped attribute.
+//     after the other, for up to 16 rows) and one multiply-add per attribute; per pixel the depth test and
+//     one addition per stepped attribute.
 #pragma once
 
 #include <cstddef>
@@ -197,7 +196,7 @@ GLINT_INLINE_UNLESS_SIZE constexpr void walk_edge(EdgeWalker<I>& e, I* out, int 
 
 inline constexpr int step_bits = 14;
 inline constexpr std::uint32_t step_round = 1u << (step_bits - 1);  // in every stepped value: a raw unit is acc >> step_bits
-inline constexpr int anchor_rows = 16;  // see rasterize_in: bands of a multiple of it equal the whole frame
+inline constexpr int chunk_rows = 16;  // rows whose spans rasterize_in notes at once
 
 // What rasterize() measures of a triangle once, for rasterize_in: twice its signed area (sub-pixel units) and
 // its bounding box's columns.
@@ -387,50 +386,54 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         return sign * (static_cast<I>(dx10) * ay - ax * static_cast<I>(dy10));
     };
     const std::int64_t n1_dx = sign * 16 * dy20, n2_dx = -sign * 16 * dy10, n1_dy = -sign * 16 * dx20, n2_dy = sign * 16 * dx10;
-    // Depth (when compiled in) and the stepped attributes as planes over the screen: the value at vertex 0,
-    // and the change per pixel to the right (sx) and per row down (sy), rounded once per triangle, with 14
-    // fraction bits below the raw unit (and half a unit added: a raw unit is acc >> 14). The narrow walk keeps
-    // each plane exactly in 64 bits too, with 30 fraction bits per sub-pixel (plane_bits), which gives the
-    // values where the walk takes them exactly for two products each; the wide walk (guard-band triangles,
-    // rare, whose gradients could overflow that) takes them from the differences d1, d2 with one rounding.
-    // Without any plane (flat shading without a depth buffer), no reciprocal either.
+    // Depth (when compiled in) and the stepped attributes as planes over the screen: the change per pixel to
+    // the right (sx) and per row down (sy), rounded once per triangle, with 14 fraction bits below the raw
+    // unit (and half a unit added: a raw unit is acc >> 14), modulo 2^32. The narrow walk takes every value
+    // from one value per plane, at vertex 0's pixel (cv, rv), by those steps: the value at pixel (c, r) is
+    // at_v + (c - cv)·sx + (r - rv)·sy modulo 2^32, however the walk gets there (so a frame drawn in bands
+    // of any height equals the frame drawn whole, bit for bit). Its error: the steps share the reciprocal's
+    // relative error (below 2^-30), which therefore scales the value's distance from a0 (below 2^30 units
+    // inside the triangle: 1 unit), and each step adds its rounding (0.5 units, and 2^-12 from the first
+    // rounding); at_v is within one unit; so across the box (up to 1024 columns and rows) a value is within
+    // 2 + 1024 units (of 2^-14 raw) of the exact one, below 0.07 raw units: rounded to its raw unit it stays
+    // within its vertices' range (no clamping per pixel), even where the modulo-2^32 steps wrap (a sliver's
+    // steep depth). The wide walk (guard-band triangles, rare, far larger) takes the exact values at every
+    // span's start instead, from the differences d1, d2 with one rounding. Without any plane (flat shading
+    // without a depth buffer), no reciprocal either.
     constexpr std::size_t N = plane_count<Stepped, Depth>, D = Depth ? 1 : 0, M = plane_array<Stepped, Depth>;
-    constexpr bool planes64 = std::is_same_v<I, std::int32_t>;
+    constexpr bool narrow = std::is_same_v<I, std::int32_t>;
     constexpr int plane_bits = 30;
     Reciprocal inv_area;
     if constexpr (N > 0 || Weights) inv_area = Reciprocal(static_cast<std::uint64_t>(area));
-    constexpr std::int64_t steep = std::int64_t{1} << 29;  // see below
+    // Vertex 0's pixel, and its centre's offset from the vertex (sub-pixels, -7 .. 8); r[0] >= 0 in the box.
+    const std::int32_t cv = r[0].x >> 4, rv = r[0].y >> 4;
+    const std::int32_t fx = 8 - (r[0].x & 15), fy = 8 - (r[0].y & 15);
     // Filled by the loop below for k < N, the only ones read (not zeroed first: on ARMv6-M each array would
     // cost a call to memset per triangle).
     std::int32_t d1[M], d2[M];
     std::uint32_t base[M], sx[M], sy[M];
-    std::uint64_t p0[M], pgx[M], pgy[M];  // planes64: at vertex 0 (rounding bias included), per sub-pixel in x and y
-    // The wide walk takes the exact values at every span's start: its spans lie far from the box's corner,
-    // where the reciprocal's relative error would show.
-    bool exact_spans = !planes64;
+    std::uint32_t at_v[M];  // narrow: the values at vertex 0's pixel
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k < D ? v[0].z : values[k - D][0];
         const std::int32_t e1 = (k < D ? v[1].z : values[k - D][1]) - a0, e2 = (k < D ? v[2].z : values[k - D][2]) - a0;
         std::int64_t gx, gy;
-        if constexpr (planes64) {
+        if constexpr (narrow) {
             // Per sub-pixel, 2^-30 raw units: |e| <= 2^16 and |dx|, |dy| < 2^14, so the numerators are below
-            // 2^31 and the gradients below 2^61 even for a triangle of area 1; the area is below 2^28, so the
-            // reciprocal's shift less plane_bits is within [2, 29]: scale_narrow's range.
+            // 2^31 (and the gradients below 2^61 even for a triangle of area 1); the area is below 2^28, so
+            // the reciprocal's shift less plane_bits is within [2, 29]: scale_narrow's range. Then per pixel
+            // (16 sub-pixels), 2^-14 raw units.
             const auto s32 = static_cast<std::int32_t>(sign);
-            const std::int64_t gxs = inv_area.scale_narrow(e1 * static_cast<std::int32_t>(dy20) - e2 * static_cast<std::int32_t>(dy10), s32, plane_bits);
-            const std::int64_t gys = inv_area.scale_narrow(e2 * static_cast<std::int32_t>(dx10) - e1 * static_cast<std::int32_t>(dx20), s32, plane_bits);
-            p0[k] = (static_cast<std::uint64_t>(static_cast<std::int64_t>(a0)) << plane_bits) + (std::uint64_t{1} << (plane_bits - step_bits - 1));
-            pgx[k] = static_cast<std::uint64_t>(gxs);
-            pgy[k] = static_cast<std::uint64_t>(gys);
-            // Without a long multiply the plane is kept from the box's corner instead of vertex 0 (the same
-            // values modulo 2^64): every point exact() reads is then at non-negative coordinates below 2^16
-            // (in the box, plus a pixel), and its products are 64 x 16-bit ones, not calls to __aeabi_lmul.
-            if constexpr (!has_long_multiply)
-                p0[k] -= mul_u64_u16(pgx[k], static_cast<std::uint32_t>(r[0].x)) + mul_u64_u16(pgy[k], static_cast<std::uint32_t>(r[0].y));
-            // Per pixel (16 sub-pixels), 2^-14 raw units.
-            gx = round_shift(gxs, plane_bits - step_bits - 4);
-            gy = round_shift(gys, plane_bits - step_bits - 4);
+            gx = round_shift(inv_area.scale_narrow(e1 * static_cast<std::int32_t>(dy20) - e2 * static_cast<std::int32_t>(dy10), s32, plane_bits),
+                             plane_bits - step_bits - 4);
+            gy = round_shift(inv_area.scale_narrow(e2 * static_cast<std::int32_t>(dx10) - e1 * static_cast<std::int32_t>(dx20), s32, plane_bits),
+                             plane_bits - step_bits - 4);
+            // a0 + round((fx·gx + fy·gy) / 16), modulo 2^32, in 32-bit products: g = 16·(g >> 4) + (g & 15).
+            const std::int32_t part = fx * static_cast<std::int32_t>(gx & 15) + fy * static_cast<std::int32_t>(gy & 15) + 8;
+            at_v[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round +
+                      static_cast<std::uint32_t>(fx) * static_cast<std::uint32_t>(static_cast<std::uint64_t>(gx >> 4)) +
+                      static_cast<std::uint32_t>(fy) * static_cast<std::uint32_t>(static_cast<std::uint64_t>(gy >> 4)) +
+                      static_cast<std::uint32_t>(part >> 4);
         } else {
             d1[k] = e1;
             d2[k] = e2;
@@ -442,30 +445,15 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             gx = grad(n1_dx, n2_dx);
             gy = grad(n1_dy, n2_dy);
         }
-        sx[k] = static_cast<std::uint32_t>(gx);  // modulo 2^32: the accumulators wrap, the values they reach do not
-        sy[k] = static_cast<std::uint32_t>(gy);
-        exact_spans = exact_spans || gx >= steep || -gx >= steep || gy >= steep || -gy >= steep;
+        sx[k] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(gx));  // modulo 2^32: the accumulators wrap, the values they reach do not
+        sy[k] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(gy));
     }
-    // The exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A, as the 64-bit
-    // plane (modulo 2^64: its terms may exceed the values they sum to) rounded to 2^-14 raw, or with one
-    // rounding. At points off the triangle it may lie outside the attribute's range: modulo 2^32 that is
-    // harmless, since the accumulators wrap and the values reached inside the triangle are in range.
+    // The wide walk's exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A with
+    // one rounding.
     auto exact = [&](std::uint32_t (&acc)[M], std::int64_t px, std::int64_t py) {
-        if constexpr (planes64 && !has_long_multiply) {
-            const auto ux = static_cast<std::uint32_t>(px), uy = static_cast<std::uint32_t>(py);
+        const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
 #pragma GCC unroll 8
-            for (std::size_t k = 0; k < N; ++k)
-                acc[k] = static_cast<std::uint32_t>((p0[k] + mul_u64_u16(pgx[k], ux) + mul_u64_u16(pgy[k], uy)) >> (plane_bits - step_bits)) + step_round;
-        } else if constexpr (planes64) {
-            const auto ux = static_cast<std::uint64_t>(px - r[0].x), uy = static_cast<std::uint64_t>(py - r[0].y);
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < N; ++k)
-                acc[k] = static_cast<std::uint32_t>((p0[k] + pgx[k] * ux + pgy[k] * uy) >> (plane_bits - step_bits)) + step_round;
-        } else {
-            const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
-#pragma GCC unroll 8
-            for (std::size_t k = 0; k < N; ++k) acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(d1[k] * n1 + d2[k] * n2, step_bits));
-        }
+        for (std::size_t k = 0; k < N; ++k) acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(d1[k] * n1 + d2[k] * n2, step_bits));
     };
 
     // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it. The
@@ -500,35 +488,30 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     }
 
     // The values along a column o: the window's column 0 where the box starts left of it (clamped to the
-    // box, which keeps the narrow walk's products in 32 bits), else the box's first column. A span starts
-    // from the value at o plus (c0 - o)·sx, and the value at o steps by sy from row to row, taken exactly
-    // on the triangle's first row and on every row that is a multiple of anchor_rows. Each rounded step is
-    // within 1.5 units (of 2^-14 raw) while it is below 2^29 units; the value at o, up to 1024 pixels off
-    // the triangle, within 1 + 2^(29+10-30) units (the narrow walk's 64-bit plane: each gradient within 2^-30
-    // raw per sub-pixel, so within 1.5 units); so a value is less than 513 + anchor_rows · 1.5 + 1024 · 1.5
-    // units from the exact one, below 0.15 raw units: rounded to its raw unit it stays within its vertices'
-    // range (no clamping per pixel). Every value is a function of the pixel and the triangle alone,
-    // not of where the walk started, so a frame drawn in bands whose first rows are multiples of anchor_rows
-    // equals the frame drawn whole. A triangle with a steeper attribute (a
-    // sliver: the whole range within a pixel or two across it) takes the exact values at every span's start,
-    // and its spans are at most three pixels long in the direction of that steepness.
+    // box), else the box's first column. A span starts from the value at o plus (c0 - o)·sx, and the value at
+    // o steps by sy from row to row (see above: every value is at_v plus whole steps, modulo 2^32).
     const std::int64_t box_w = (box.maxx >> 4) - ox + 1;  // pixels
     const std::int64_t o_rel = ox >= 0 ? 0 : (-ox < box_w ? -ox : box_w);
     const std::uint32_t o_col = static_cast<std::uint32_t>(o_rel);
+    std::uint32_t at_o[M];  // narrow: the values at column o of the chunk's first row
+    if constexpr (narrow) {
+        const auto dc = static_cast<std::uint32_t>(o_rel - cv), dr = static_cast<std::uint32_t>(row - oy - rv);
+#pragma GCC unroll 8
+        for (std::size_t k = 0; k < N; ++k) at_o[k] = at_v[k] + dc * sx[k] + dr * sy[k];
+    }
 
     const bool test_depth = Depth && depth != nullptr;
     // Edges cross the rows within the box: only a box reaching past the window's sides needs its spans
     // clamped to it.
     const bool clamp_columns = box.minx < 0 || box.maxx > 16 * std::int64_t{win.width};
-    // The rows go in chunks that end at the next multiple of anchor_rows: first the edges are walked for
-    // the chunk's rows (their spans noted), one edge after the other, then the spans are drawn. Each part
-    // keeps its own state in registers, which one loop doing all could not.
+    // The rows go in chunks of up to chunk_rows: first the edges are walked for the chunk's rows (their
+    // spans noted), one edge after the other, then the spans are drawn. Each part keeps its own state in
+    // registers, which one loop doing all could not.
     for (;;) {
-        I spans[anchor_rows][2];
+        I spans[chunk_rows][2];
         const int chunk_row = row;
         const I chunk_y = y;
-        const int chunk_end = (row | (anchor_rows - 1)) + 1;  // rows >= 0: the next multiple of anchor_rows
-        const int n = (chunk_end < row_end ? chunk_end : row_end) - row;
+        const int n = row_end - row < chunk_rows ? row_end - row : chunk_rows;
         // The short edge changes to mid -> bottom on the first row at or below the middle vertex (only where
         // there is such a row to draw: then bottom lies below it): its first m rows are before that.
         int m = n;
@@ -559,21 +542,20 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         row += n;
         y = static_cast<I>(y + 16 * n);
         // The spans' starting values, all at once: a loop with little else live.
-        std::uint32_t start[anchor_rows][M];
+        std::uint32_t start[chunk_rows][M];
         if constexpr (N == 0) {
             // nothing to start from
-        } else if (exact_spans) {
+        } else if constexpr (!narrow) {
             for (int i = 0; i < n; ++i)
                 if (spans[i][0] < spans[i][1]) exact(start[i], 16 * (std::int64_t{spans[i][0]} - ox) + 8, std::int64_t{chunk_y} + 16 * i);
         } else {
-            std::uint32_t at_o[M];  // the values at column o, from the chunk's first row down
-            exact(at_o, 16 * o_rel + 8, chunk_y);
-            if constexpr (Depth && !Weights && std::is_same_v<I, std::int32_t> &&
-                          requires { shade.rows(0, 0, spans, at_o, sx, sy, std::uint32_t{0}, depth, 0); }) {
+            if constexpr (Depth && !Weights && requires { shade.rows(0, 0, spans, at_o, sx, sy, std::uint32_t{0}, depth, 0); }) {
                 // The whole chunk walked by the shading stage (see rasterize()).
                 if (test_depth && shade.rows(chunk_row, n, spans, at_o, sx, sy, static_cast<std::uint32_t>(ox_i) + o_col,
                                              depth + (chunk_row - win.row_begin) * win.width, win.width)) {
                     if (row >= row_end) return;
+#pragma GCC unroll 8
+                    for (std::size_t k = 0; k < N; ++k) at_o[k] += static_cast<std::uint32_t>(n) * sy[k];
                     continue;
                 }
             }
@@ -623,7 +605,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
 // [c0, c1) of the row, z the depth of pixel c0 when Test, start and step the planes' values at c0 and per
 // pixel (depth first when compiled in), drawing a pixel when its depth passes, as above; it returns whether
 // it did (false: the span is walked here, a fragment at a time). With the depth test on, shade may walk up to
-// anchor_rows rows at once instead: shade.rows(row, n, spans, at, sx, sy, col, z, z_stride) for rows [row,
+// chunk_rows rows at once instead: shade.rows(row, n, spans, at, sx, sy, col, z, z_stride) for rows [row,
 // row + n), spans[i] = {c0, c1} (clamped to the window; empty when c0 >= c1), at the planes' values at column
 // col of the first row, sx and sy their steps per column and per row (the span of row i starts from
 // at + i·sy + (c0 - col)·sx, modulo 2^32), z the depth of the first row's column 0 (z_stride per row); it

@@ -104,11 +104,11 @@ namespace glint::detail {
 
 #define GLINT_ROWS_ASM 1
 
-// The rows of one chunk of a triangle (raster.hpp's rasterize_in, between two anchor rows), each span as
+// The rows of one chunk of a triangle (raster.hpp's rasterize_in, up to 16 rows), each span as
 // gouraud_span_rgb565_asm draws it, with the spans' starting values formed here: what the rasterizer's walk
 // does per row in C++ (the start values, the depth and pixel addresses, a call per span) in fewer
 // instructions (bench_gouraud in tests/mcu; tests/mcu/profile.py counts each). The assembly reads and updates this block (offsets asserted below). The depth
-// accumulator stays below 2^30 (raster.hpp: a stepped value within 0.15 raw units of its vertices' range,
+// accumulator stays below 2^30 (raster.hpp: a stepped value within 0.07 raw units of its vertices' range,
 // half a unit added), so acc >> 14 is the 16-bit depth without masking.
 struct GouraudRows {
     const std::int32_t* spans;      // (c0, c1) per row, c0 >= c1 for an empty row
