@@ -508,6 +508,62 @@ TEST(Culling, FaceTestIsTheFloorsSign) {
     EXPECT_GT(near_zero, 100);  // the cases where the two forms could differ were reached
 }
 
+// The face test's shortcut where a 64-bit product is dear (ARMv6-M): the products of the high halves decide
+// the sign only where the exact sum has it, at the extremes of the operands' ranges too (|n| = 2^30,
+// |d| = 2^31 - 1, the low bits all ones) and near its threshold; and they decide most random faces.
+TEST(Culling, RoughDotSignNeverContradictsTheExactSign) {
+    std::mt19937 rng(13);
+    auto pick_n = [&]() -> std::int32_t {
+        switch (rng() % 4) {
+            case 0: return (rng() & 1) != 0 ? (1 << 30) : -(1 << 30);
+            case 1: return static_cast<std::int32_t>((rng() % (1u << 14)) << 16 | 0xFFFFu) * ((rng() & 1) != 0 ? 1 : -1);
+            default: return static_cast<std::int32_t>(rng() % (2u << 30)) - (1 << 30);
+        }
+    };
+    auto pick_d = [&]() -> std::int32_t {
+        switch (rng() % 4) {
+            case 0: return (rng() & 1) != 0 ? 0x7FFFFFFF : -0x7FFFFFFF;
+            case 1: return static_cast<std::int32_t>(rng() | 0xFFFFu);
+            default: return static_cast<std::int32_t>(rng());
+        }
+    };
+    int decided = 0, near = 0;
+    for (int i = 0; i < 1000000; ++i) {
+        std::int32_t n[3], d[3];
+        for (int k = 0; k < 3; ++k) {
+            n[k] = pick_n();
+            d[k] = pick_d();
+        }
+        if (i % 3 == 1) {  // the rough products' errors at their largest (low bits all ones or zeros), small b
+            for (int k = 0; k < 3; ++k) {
+                n[k] = static_cast<std::int32_t>(rng() % 256) - 128;
+                n[k] = n[k] * (1 << 23) + ((rng() & 1) != 0 ? (1 << 23) - 1 : 0);
+                d[k] = (static_cast<std::int32_t>(rng() % 17) - 8) * 512 + ((rng() & 1) != 0 ? 511 : 0);
+            }
+        } else if (i % 3 == 0) {  // d nearly orthogonal to n: the sums near the shortcut's threshold
+            d[2] = 0;
+            const std::int64_t partial = detail::mul_wide(n[0], d[0]) + detail::mul_wide(n[1], d[1]);
+            if (n[2] != 0) {
+                const std::int64_t want = -partial / n[2] + static_cast<std::int64_t>(rng() % (1u << 22)) - (1 << 21);
+                if (want > 0x7FFFFFFF || want < -0x7FFFFFFF) continue;
+                d[2] = static_cast<std::int32_t>(want);
+            }
+        }
+        const std::int64_t exact = detail::mul_wide(n[0], d[0]) + detail::mul_wide(n[1], d[1]) + detail::mul_wide(n[2], d[2]);
+        const int rough = detail::rough_dot_sign(n[0], n[1], n[2], d[0], d[1], d[2]);
+        if (rough > 0) {
+            ASSERT_GT(exact, 9) << i;
+        } else if (rough < 0) {
+            ASSERT_LT(exact, 0) << i;
+        }
+        decided += rough != 0;
+        near += rough == 0 && (exact > (std::int64_t{1} << 40) || exact < -(std::int64_t{1} << 40));
+    }
+    EXPECT_GT(decided, 400000);
+    EXPECT_GT(near, 1000);  // sums just inside the threshold were reached, undecided
+    std::printf("rough dot sign: %d of 1000000 decided\n", decided);
+}
+
 // The face test against the view-space winding it replaces: for random triangles and transforms (uneven
 // and mirroring scales, rotations, translations), perspective and orthographic, a face whose view-space
 // cross product (from the exactly transformed corners, in double) points towards the eye by a clear margin

@@ -240,6 +240,21 @@ constexpr ScreenVertex to_screen(const Projection& p, const ClipPoint& c, int wi
 // position in q16_16 units), or where the transform mirrors (reversing windings) v = -E / 2 and corner = 1;
 // orthographic, v is the direction towards the viewer (any positive scale) and corner = 0; a singular
 // transform (every face edge-on) has v = 0 and corner = 0: no face faces the eye.
+namespace detail {
+// The sign of n · d (|n_i| <= 2^30, |d_i| < 2^31) where rough products decide it: 1 or -1, else 0. With
+// n_i = 2^23·a_i + (0 .. 2^23) and d_i = 2^9·b_i + (0 .. 2^9), n_i·d_i = 2^32·a_i·b_i + e_i, where |e_i| <
+// 2^23·2^7·2^9 + 2^23·|d_i| <= 2^32·(|b_i| + 129); so a rough sum Σ a_i·b_i beyond Σ |b_i| + 387 has the
+// exact sum's sign (|a_i| <= 2^7, |b_i| <= 2^22: products below 2^29, their sum within 32 bits). Three
+// 32-bit products in place of three 64-bit ones, for all faces but those within about 1/80 of edge-on.
+constexpr int rough_dot_sign(std::int32_t nx, std::int32_t ny, std::int32_t nz, std::int32_t dx, std::int32_t dy, std::int32_t dz) {
+    const std::int32_t bx = dx >> 9, by = dy >> 9, bz = dz >> 9;
+    const std::int32_t rough = (nx >> 23) * bx + (ny >> 23) * by + (nz >> 23) * bz;
+    auto mag = [](std::int32_t x) { return x < 0 ? -x : x; };
+    const std::int32_t bound = mag(bx) + mag(by) + mag(bz) + 387;
+    return rough > bound ? 1 : (rough < -bound ? -1 : 0);
+}
+}  // namespace detail
+
 struct ObjectEye {
     std::int32_t v[3] = {};
     std::int32_t corner = 0;  // the corner's weight: -1 or 1 (a point), 0 (a direction)
@@ -255,6 +270,10 @@ struct ObjectEye {
         if constexpr (detail::optimise_size) {
             return detail::row_dot_raw(dx, dy, dz, nx, ny, nz, 0, 2) > 0;  // (saturated: the sign kept)
         } else {
+            if constexpr (detail::mul_wide_by_halves) {  // where a 64-bit product costs some 28 instructions
+                const int rough = detail::rough_dot_sign(nx, ny, nz, dx, dy, dz);
+                if (rough != 0) return rough > 0;
+            }
             const std::int64_t sum = detail::mul_wide(nx, dx) + detail::mul_wide(ny, dy) + detail::mul_wide(nz, dz);
             if (sum > 9 || sum <= 0) return sum > 0;  // R <= 9: only a sum of 1 to 9 needs it
             auto low = [](std::int32_t a, std::int32_t b) { return static_cast<std::int32_t>((static_cast<std::uint32_t>(a) * static_cast<std::uint32_t>(b)) & 3u); };
