@@ -43,7 +43,7 @@ std::vector<std::uint8_t> runtime_frame(const sim::Scene& scene, int frame) {
     std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
     for (const auto& o : ps.objects) {
         std::vector<VertexScratch> scratch(o.positions.size());
-        render(o.render_object(), ps.projection, ps.lights,
+        render(o.template render_object_for<Format>(), ps.projection, ps.lights,
                RenderTarget<Format>{{pixels.data(), ps.width, ps.height, ps.width * Format::bytes}, depth.data()}, scratch.data());
     }
     return pixels;
@@ -163,7 +163,7 @@ std::vector<std::uint8_t> runtime_frame_in_bands(const sim::Scene& scene, int fr
         const RenderTarget<Format> target{{pixels.data() + row * static_cast<std::size_t>(y0), ps.width, rows, ps.width * Format::bytes},
                                           depth.data(), y0, ps.height};
         for (std::size_t i = 0; i < ps.objects.size(); ++i)
-            render(ps.objects[i].render_object(), ps.projection, ps.lights, target, scratch[i].data(), with_bands && y0 > 0,
+            render(ps.objects[i].template render_object_for<Format>(), ps.projection, ps.lights, target, scratch[i].data(), with_bands && y0 > 0,
                    with_bands ? bands[i].data() : static_cast<TriangleBands*>(nullptr));
     }
     return pixels;

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "glint/features.hpp"
 #include "glint/illumination.hpp"
 #include "glint/pixel_format.hpp"
+#include "glint/ramp.hpp"
 #include "glint/render.hpp"
 #include "glint_sim/quantize.hpp"
 #include "glint_sim/scene.hpp"
@@ -34,7 +37,7 @@ std::vector<std::uint8_t> draw(const std::string& file, sim::Shading shading, bo
     std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
     for (const auto& o : ps.objects) {
         std::vector<VertexScratch> scratch(o.positions.size());
-        RenderObject ro = o.render_object();
+        RenderObject ro = o.render_object_for<Rgb565>();
         if (!face_normals) ro.mesh.face_normals = nullptr;
         render<F>(ro, ps.projection, ps.lights,
                   RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, with_depth ? depth.data() : nullptr},
@@ -123,6 +126,75 @@ TEST(Features, WithoutADepthTestAConvexObjectIsTheSame) {
     EXPECT_EQ(draw<gouraud_no_depth>("standard.toml", sim::Shading::gouraud), gouraud);
     EXPECT_EQ(draw<all_features>("standard.toml", sim::Shading::gouraud, true, false), gouraud);
     EXPECT_NE(std::count(phong.begin(), phong.end(), std::uint8_t{0}), static_cast<std::ptrdiff_t>(phong.size()));  // something drawn
+}
+
+// Gouraud through a colour ramp (ramp.hpp) against the colours interpolated channel by channel (the feature
+// off): within one RGB565 level everywhere, and not the same image. (The ramp quantises the intensity to
+// 2^-13 and rounds once, the channel walk rounds each channel's level.)
+TEST(Features, GouraudRampAgreesWithTheChannelWalk) {
+    constexpr Features channels{.gouraud_ramp = false};
+    expect_close_but_different({"standard.toml", "lambert_diffuse.toml", "edges_ramp.toml"},
+                               [](const char* f) { return draw<all_features>(f, sim::Shading::gouraud); },
+                               [](const char* f) { return draw<channels>(f, sim::Shading::gouraud); },
+                               "the ramp drew the same pixels as the channel walk everywhere: is it still taken?");
+}
+
+namespace {
+// Keeps a ramp entry's colour itself.
+struct Unit15 {
+    static constexpr int bytes = 6;
+    static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
+        for (std::size_t k = 0; k < 3; ++k) {
+            p[2 * k] = static_cast<std::uint8_t>(c[k].raw & 0xFF);
+            p[2 * k + 1] = static_cast<std::uint8_t>(c[k].raw >> 8);
+        }
+    }
+};
+}  // namespace
+
+// When a ramp applies (one light, no highlight, no channel above 1 at full light), and its entries: entry i
+// is Ia·ka + t·Ip·kd at its middle t = (w·i + w/2 - 1/2) / 32768 (the last: t = 1), within half a u1_15 unit, for
+// random materials and intensities; where none applies, no entry is lit.
+TEST(Ramp, AppliesWhereTheColourIsAffineInOneIntensityAndHoldsTheModel) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    int applied = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        Material m{};
+        LightSet<2> lights{};
+        lights.count = trial % 10 == 0 ? 2 : 1;
+        for (std::size_t c = 0; c < 3; ++c) {
+            lights.ambient[c] = u5_11::from_raw(static_cast<std::uint16_t>(u(rng) * 2048));
+            lights.light[0].intensity[c] = u5_11::from_raw(static_cast<std::uint16_t>(u(rng) * 2048 * (trial % 7 == 0 ? 2 : 1)));
+            m.ka[c] = u1_15::from_raw(static_cast<std::uint16_t>(u(rng) * 0.3 * 32768));
+            m.kd[c] = u1_15::from_raw(static_cast<std::uint16_t>(u(rng) * 0.7 * 32768));
+        }
+        const PowerTable<> table = power_table(8);
+        if (trial % 13 == 0) {
+            m.ks = {u1_15::from_raw(8192), u1_15::from_raw(8192), u1_15::from_raw(8192)};
+            m.shininess = &table;
+        }
+        auto real = [](auto x) { return static_cast<double>(x.raw) / static_cast<double>(1u << decltype(x)::frac_bits); };
+        bool saturates = false;
+        for (std::size_t c = 0; c < 3; ++c)
+            saturates = saturates || real(lights.ambient[c]) * real(m.ka[c]) + real(lights.light[0].intensity[c]) * real(m.kd[c]) > 1.0;
+        const bool want = lights.count == 1 && !m.has_specular() && !saturates;
+        ASSERT_EQ(ramp_applies(m, lights), want) << trial;
+        if (!want) continue;
+        ++applied;
+        const auto ramp = std::make_unique<ColourRamp<Unit15>>(colour_ramp<Unit15>(m, lights));
+        constexpr double w = 32768.0 / (1 << ramp_bits<Unit15>);  // an entry's width in raw units
+        for (int i = 0; i < ramp_entries<Unit15>; ++i) {
+            const double t = i == ramp_entries<Unit15> - 1 ? 1.0 : (w * i + w / 2 - 0.5) / 32768.0;
+            for (std::size_t c = 0; c < 3; ++c) {
+                const std::uint8_t* p = ramp->bytes + static_cast<std::size_t>(i) * 6 + 2 * c;
+                const int raw = p[0] | (p[1] << 8);
+                const double exact = (real(lights.ambient[c]) * real(m.ka[c]) + t * real(lights.light[0].intensity[c]) * real(m.kd[c])) * 32768;
+                ASSERT_LE(std::fabs(raw - exact), 0.5 + 1e-9) << "trial " << trial << " entry " << i << " channel " << c;
+            }
+        }
+    }
+    EXPECT_GT(applied, 100);
 }
 
 // Phong under directional lights: its own path (planes, detail::DirectionalPhong) against the general one

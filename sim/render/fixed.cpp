@@ -19,7 +19,7 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
     RenderTarget<detail::Capture> target{{capture.data(), w, h, w * 6}, depth.data()};
     for (const detail::PreparedObject& o : ps.objects) {
         std::vector<VertexScratch> scratch(o.positions.size());
-        render(o.render_object(), ps.projection, ps.lights, target, scratch.data());
+        render(o.render_object_for<detail::Capture>(), ps.projection, ps.lights, target, scratch.data());
     }
 
     Image img = blank_image(scene);
@@ -43,7 +43,7 @@ Image render_fixed(const Scene& scene, const RenderOptions& options) {
         RenderTarget<Format> out{{img.stored.data(), w, h, w * Format::bytes}, depth.data()};
         for (const detail::PreparedObject& o : ps.objects) {
             std::vector<VertexScratch> scratch(o.positions.size());
-            render(o.render_object(), ps.projection, ps.lights, out, scratch.data());
+            render(o.render_object_for<Format>(), ps.projection, ps.lights, out, scratch.data());
         }
         for (std::size_t i = 0; i < n; ++i) Rgb888::store(&img.pixels[i * 3], Format::load(&img.stored[i * bytes]));
     });

@@ -264,6 +264,14 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
         }
         out.objects.push_back(std::move(o));
     }
+    // Gouraud objects under one light without a highlight: drawn through a colour ramp (glint/ramp.hpp).
+    for (PreparedObject& o : out.objects) {
+        if (o.core_shading() != glint::Shading::gouraud || !ramp_applies(o.material, out.lights)) continue;
+        o.ramp_light.ambient = out.lights.ambient;
+        o.ramp_light.light[0] = out.lights.light[0];
+        o.ramp_light.count = 1;
+        o.has_ramp = true;
+    }
     // What the renderer trusts (glint/validate.hpp). The loader's own checks make these hold; a failure here
     // would be a gap in them, and is reported like any bad scene rather than drawn wrong.
     auto require = [&](const Check& c, const std::string& what) {

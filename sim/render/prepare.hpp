@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "glint/illumination.hpp"
+#include "glint/ramp.hpp"
 #include "glint/render.hpp"
 #include "glint_sim/render.hpp"
 #include "glint_sim/scene.hpp"
@@ -33,10 +34,36 @@ struct PreparedObject {
     std::unique_ptr<PowerTable<>> shininess;
     M3 mv_linear{};   // the quantized model_view, in double
     Real3 mv_translate{};
+    LightSet<1> ramp_light;  // the scene's ambient and its one light, where has_ramp
+    bool has_ramp = false;   // Gouraud, and ramp_applies(material, the scene's lights): drawn through a colour ramp
+    // The colour ramps built so far, one per pixel format (keyed by ramp_key<Format>'s address).
+    mutable std::vector<std::pair<const void*, std::vector<std::uint8_t>>> ramps;
     MeshView view() const;
     glint::Shading core_shading() const;
-    RenderObject render_object() const;  // what glint::render draws
+    RenderObject render_object() const;  // what glint::render draws, without a colour ramp
+    // ... with the object's colour ramp in Format, where it has one: what glint::render draws into Format.
+    template <typename Format>
+    RenderObject render_object_for() const;
 };
+
+template <typename Format>
+inline constexpr char ramp_key = 0;
+
+template <typename Format>
+RenderObject PreparedObject::render_object_for() const {
+    RenderObject ro = render_object();
+    if (!has_ramp) return ro;
+    const void* key = &ramp_key<Format>;
+    for (const auto& [k, bytes] : ramps)
+        if (k == key) {
+            ro.ramp = bytes.data();
+            return ro;
+        }
+    const auto r = std::make_unique<ColourRamp<Format>>(colour_ramp<Format>(material, ramp_light));
+    ramps.emplace_back(key, std::vector<std::uint8_t>(std::begin(r->bytes), std::end(r->bytes)));
+    ro.ramp = ramps.back().second.data();
+    return ro;
+}
 
 struct PreparedScene {
     int width = 0, height = 0;
@@ -65,6 +92,7 @@ M3 inverse_transpose(const M3& m);
 // Keeps the shaded colour itself (u1_15 per channel) so the host can derive every pixel format from it.
 struct Capture {
     static constexpr int bytes = 6;
+    static constexpr int ramp_bits = 15;  // a colour ramp (glint/ramp.hpp) entry per u1_15 unit of intensity
     static void store(std::uint8_t* p, Rgb<u1_15> c) {
         const std::uint16_t v[3] = {c.r.raw, c.g.raw, c.b.raw};
         std::memcpy(p, v, sizeof v);

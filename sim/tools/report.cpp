@@ -200,7 +200,7 @@ void draw_frame(const detail::PreparedScene& ps, int band_rows, bool use_depth, 
         const RenderTarget<Format> target{{b.pixels.data(), w, rows, w * Format::bytes}, use_depth ? b.depth.data() : nullptr, y0,
                                           band_rows > 0 ? h : 0};
         for (std::size_t i = 0; i < ps.objects.size(); ++i)
-            glint::render(ps.objects[i].render_object(), ps.projection, ps.lights, target, b.scratch[i].data(), y0 > 0);
+            glint::render(ps.objects[i].template render_object_for<Format>(), ps.projection, ps.lights, target, b.scratch[i].data(), y0 > 0);
         sink(y0, rows);
     }
 }

@@ -53,7 +53,7 @@ void render_standard(benchmark::State& state, const char* file, sim::Shading sha
         f = (f + 1) % frames;
         std::memset(frame.data(), 0, frame.size());
         std::fill(depth.begin(), depth.end(), std::uint16_t{0xFFFF});
-        render<F>(ps.objects[0].render_object(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
+        render<F>(ps.objects[0].render_object_for<Rgb565>(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), w, h, w * Rgb565::bytes}, depth.data()}, scratch.data());
         benchmark::DoNotOptimize(frame.data());
         benchmark::ClobberMemory();
     }

@@ -19,7 +19,7 @@ __attribute__((noinline)) void draw_frame(const sim::detail::PreparedScene& ps, 
                                           std::vector<std::uint16_t>& depth, std::vector<VertexScratch>& scratch) {
     for (std::uint16_t& z : depth) z = 0xFFFF;
     for (const sim::detail::PreparedObject& o : ps.objects) {
-        render(o.render_object(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},
+        render(o.render_object_for<Rgb565>(), ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},
                scratch.data());
     }
 }

@@ -15,14 +15,17 @@ set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
 file(MAKE_DIRECTORY ${baked_dir})
 # name : scene : shading : bake options : label. The standard scene is defined with a 16-bit z-buffer (as the
 # peers draw it); the baker leaves it out for a single convex culled object, which `gouraud_no_z` shows.
-# `edges` is a cross-check rather than a benchmark: spans cut by every side of the window and hidden by the
-# depth test, which the standard scene has none of, drawn by the same walks (its checksum must equal too).
+# `edges` and `edges_ramp` are cross-checks rather than benchmarks: spans cut by every side of the window and
+# hidden by the depth test, which the standard scene has none of, drawn by the same walks (their checksums
+# must equal too): edges.toml's two lights take Gouraud's channel-by-channel walk, edges_ramp.toml's one the
+# colour ramp's.
 set(configs
   "flat:standard:flat:--depth-buffer:flat, z-buffer"
   "gouraud:standard:gouraud:--depth-buffer:Gouraud, z-buffer"
   "gouraud_no_z:standard:gouraud::Gouraud, no z-buffer (as baked)"
   "phong:standard_specular:phong:--depth-buffer:Phong + specular n = 32, z-buffer"
-  "edges:edges:gouraud:--depth-buffer:Gouraud, z-buffer, spans clipped and occluded (edges.toml)")
+  "edges:edges:gouraud:--depth-buffer:Gouraud, z-buffer, spans clipped and occluded (edges.toml)"
+  "edges_ramp:edges_ramp:gouraud:--depth-buffer:Gouraud through colour ramps, spans clipped and occluded (edges_ramp.toml)")
 set(frames 2)
 # The header of the README's table; each test writes one row (mcu_bench.py).
 file(WRITE ${GLINT_REPORT_DIR}/mcu.0_header.txt
@@ -98,6 +101,6 @@ endforeach()
 # annotates one function's instructions with theirs.
 add_test(NAME mcu.profile
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/profile.py ${CMAKE_CURRENT_BINARY_DIR}/cortex-m3/firmware/apps/bench_flat.elf
-                 --qemu ${GLINT_QEMU_ARM} --nm ${GLINT_ARM_NM} --top 3 --annotate render_baked)
+                 --qemu ${GLINT_QEMU_ARM} --nm ${GLINT_ARM_NM} --top 3 --annotate glint_board_main)
 set_tests_properties(mcu.profile PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "Traceback"
-                     PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*\n +count +[0-9,]+ x.*render_baked[^\n]*:\n +[1-9][0-9,]*  [0-9a-f]+: ")
+                     PASS_REGULAR_EXPRESSION "instructions executed\n.*%  .*\n +count +[0-9,]+ x.*glint_board_main[^\n]*:\n +[1-9][0-9,]*  [0-9a-f]+: ")

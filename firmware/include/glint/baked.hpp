@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 #include "glint/features.hpp"
 #include "glint/detail/fill.hpp"
@@ -36,6 +37,29 @@ struct BakedPose {
 };
 
 namespace detail {
+// The colour ramps (ramp.hpp) of a baked scene's objects, made by the compiler in the scene's own pixel
+// format, for the Gouraud objects where ramp_applies(): only those are instantiated (flash), the others
+// have none.
+template <typename Scene, std::size_t I>
+constexpr bool baked_has_ramp() {
+    return Scene::features.gouraud_ramp && Scene::objects[I].shading == Shading::gouraud && ramp_applies(Scene::objects[I].material, Scene::lights);
+}
+template <typename Scene, std::size_t I>
+inline constexpr ColourRamp<typename Scene::format> baked_ramp = colour_ramp<typename Scene::format>(Scene::objects[I].material, Scene::lights);
+template <typename Scene, std::size_t I>
+constexpr const std::uint8_t* baked_ramp_of() {
+    if constexpr (baked_has_ramp<Scene, I>()) {
+        return baked_ramp<Scene, I>.bytes;
+    } else {
+        return nullptr;
+    }
+}
+template <typename Scene, std::size_t... I>
+constexpr const std::uint8_t* baked_ramp_at(int i, std::index_sequence<I...>) {
+    constexpr const std::uint8_t* ramps[] = {baked_ramp_of<Scene, I>()...};
+    return ramps[i];
+}
+
 // Object i of a baked scene in pose f, as render() takes it.
 template <typename Scene>
 constexpr RenderObject baked_object(int i, int f) {
@@ -50,6 +74,7 @@ constexpr RenderObject baked_object(int i, int f) {
     ro.shading = o.shading;
     ro.cull_backfaces = o.cull_backfaces;
     ro.perspective_correct = o.perspective_correct;
+    if constexpr (Scene::features.gouraud_ramp) ro.ramp = baked_ramp_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
     return ro;
 }
 }  // namespace detail

@@ -34,6 +34,8 @@ struct Features {
     bool phong_directional = true;    // Phong shading's own path when every light is directional (render.hpp);
                                       // off: every Phong pixel goes through illuminate() with exact weights.
                                       // The baker turns it off for scenes with positional lights (never taken)
+    bool gouraud_ramp = true;         // Gouraud through an object's colour ramp where it has one (ramp.hpp); off:
+                                      // every Gouraud object's colours interpolated channel by channel
     bool derive_culling = true;       // what back-face culling needs (geometry.hpp), derived where the object
                                       // or its mesh lacks it: the object-space eye (object_eye) and the face
                                       // planes (from the corners); off: the baker supplies both (baked poses

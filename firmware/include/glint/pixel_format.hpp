@@ -70,6 +70,7 @@ struct Rgb888 {
 
 struct Rgb565 {
     static constexpr int bytes = 2;
+    static constexpr int ramp_bits = 10;  // Gouraud's colour ramp (ramp.hpp): 16 entries per 6-bit level
     static constexpr const char* name = "rgb565";
     static constexpr int stepped_channels = 3;
     static constexpr std::uint32_t stepped_value(int k, Rgb<u1_15> c) {
@@ -152,6 +153,7 @@ struct Grey8 {
 
 struct Grey4 {
     static constexpr int bytes = 1;
+    static constexpr int ramp_bits = 8;  // Gouraud's colour ramp (ramp.hpp): 16 entries per level
     static constexpr const char* name = "grey4";
     static constexpr void store(std::uint8_t* p, Rgb<u1_15> c) {
         p[0] = static_cast<std::uint8_t>(detail::quantize_channel(Grey8::luma(c), 15));

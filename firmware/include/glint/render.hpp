@@ -37,6 +37,7 @@
 #include "glint/material.hpp"
 #include "glint/mesh.hpp"
 #include "glint/pixel_format.hpp"
+#include "glint/ramp.hpp"
 #include "glint/raster.hpp"
 #include "glint/transform.hpp"
 #include "glint/vec3.hpp"
@@ -50,6 +51,9 @@ struct RenderObject {
     Affine model_view;           // object space -> view space
     NormalMatrix normal_matrix;  // the same for normals
     const Material* material = nullptr;
+    // Gouraud through a colour ramp (ramp.hpp): colour_ramp<Format>(*material, lights) in the target's
+    // format, for an object where ramp_applies(); null: the colours interpolated channel by channel.
+    const std::uint8_t* ramp = nullptr;
     Shading shading = Shading::gouraud;
     bool cull_backfaces = true;
     bool perspective_correct = false;
@@ -194,6 +198,68 @@ struct GouraudSpans {
     }
     constexpr void operator()(const BasicFragment<static_cast<int>(C)>& fr) const {
         Steps::store_stepped(frame.at(fr.x, fr.y - band), fr.value);
+    }
+};
+
+// Gouraud's pixels through a colour ramp (ramp.hpp): the stepped intensity's entry, copied. With the depth
+// test the shading stage walks a chunk's rows itself (raster.hpp's rows hook): two accumulators, a shift and
+// a copy per pixel.
+template <typename Format, bool Depth>
+struct RampSpans {
+    static constexpr std::size_t M = plane_array<1, Depth>;
+    FrameView<Format> frame;
+    int band;
+    const std::uint8_t* ramp;
+    [[gnu::always_inline]] constexpr void put(std::uint8_t* p, std::uint32_t t) const {
+        const std::uint8_t* c = ramp + static_cast<std::size_t>(t >> ramp_shift<Format>) * Format::bytes;
+        for (std::size_t i = 0; i < static_cast<std::size_t>(Format::bytes); ++i) p[i] = c[i];
+    }
+    constexpr void operator()(const BasicFragment<1>& fr) const { put(frame.at(fr.x, fr.y - band), fr.value[0]); }
+    constexpr bool rows(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
+                        const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride) const {
+#if defined(GLINT_ROWS_ASM)
+        if constexpr (Depth && std::is_same_v<Format, Rgb565>) {
+            static_assert(ramp_shift<Rgb565> == detail::ramp_rows_shift, "ramp_rows_rgb565_asm: the ramp's shift");
+            std::uint8_t* p = frame.at(0, row - band);
+            if (!std::is_constant_evaluated() &&
+                ((reinterpret_cast<std::uintptr_t>(p) | reinterpret_cast<std::uintptr_t>(ramp) | static_cast<std::uintptr_t>(frame.stride)) & 1u) == 0) {
+                detail::RampRows job;
+                job.spans = spans[0];
+                job.spans_end = spans[n];
+                job.z = z;
+                job.pixel = p;
+                job.z_stride = 2 * z_stride;
+                job.pixel_stride = frame.stride;
+                job.ramp = reinterpret_cast<const std::uint16_t*>(ramp);
+                for (std::size_t k = 0; k < M; ++k) {
+                    job.at[k] = at[k] - col * dx[k];  // at column 0
+                    job.dy[k] = dy[k];
+                    job.dx[k] = dx[k];
+                }
+                detail::ramp_rows_rgb565_asm(&job);
+                return true;
+            }
+        }
+#endif
+        if constexpr (Depth) {
+            const std::uint32_t dz = dx[0], dt = dx[1];
+            std::uint32_t za = at[0] - col * dz, ta = at[1] - col * dt;  // at column 0
+            for (int i = 0; i < n; ++i, za += dy[0], ta += dy[1], z += z_stride) {
+                const int c0 = spans[i][0], c1 = spans[i][1];
+                if (c0 >= c1) continue;
+                std::uint8_t* p = frame.at(0, row + i - band);
+                std::uint32_t zs = za + static_cast<std::uint32_t>(c0) * dz, ts = ta + static_cast<std::uint32_t>(c0) * dt;
+                for (int c = c0; c < c1; ++c, zs += dz, ts += dt) {
+                    const auto z16 = static_cast<std::uint16_t>(zs >> step_bits);
+                    if (z16 < z[c]) {
+                        z[c] = z16;
+                        put(p + c * Format::bytes, ts);
+                    }
+                }
+            }
+            return true;
+        }
+        return false;
     }
 };
 
@@ -462,6 +528,28 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     Rgb<u1_15> flat_colour{};
     // With one normal per vertex, Gouraud evaluates the model once per vertex (not per corner).
     const bool per_vertex = obj.shading == Shading::gouraud && mesh.has_normals() && mesh.normal_index == nullptr;
+    // Gouraud through the object's colour ramp (ramp.hpp): the vertices' intensity t, as a grey colour, from
+    // the model with a white light of unit intensity and a white diffuse material without ambient.
+    constexpr bool ramps = F.gouraud_ramp && F.gouraud;
+    const bool ramp = ramps && obj.ramp != nullptr && obj.shading == Shading::gouraud && !(F.perspective_correct && obj.perspective_correct && proj.perspective) && lights.count == 1 && !mat.has_specular();
+    struct Unit {
+        LightSet<MaxLights> lights{};
+        Material material{};
+    };
+    struct NoUnit {};
+    std::conditional_t<ramps, Unit, NoUnit> unit_lit;
+    const Material* gouraud_material = &mat;
+    const LightSet<MaxLights>* gouraud_lights = &lights;
+    if constexpr (ramps) {
+        if (ramp) {
+            unit_lit.lights.count = 1;
+            unit_lit.lights.light[0] = lights.light[0];
+            unit_lit.lights.light[0].intensity = {u5_11::one(), u5_11::one(), u5_11::one()};
+            unit_lit.material.kd = {u1_15::one(), u1_15::one(), u1_15::one()};
+            gouraud_material = &unit_lit.material;
+            gouraud_lights = &unit_lit.lights;
+        }
+    }
     // The normal of a triangle's plane (flat shading, and meshes without normals): the mesh's face normal
     // when it has them (one product by the normal matrix), else formed from the view-space positions (a
     // cross product and a 64-bit normalisation, by for_each_screen_triangle). Without normalize_normals the
@@ -533,7 +621,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         VertexScratch& vs = scratch[i];
                         if ((vs.flags & VertexScratch::lit) == 0) {
                             vs.colour = illuminate<F, unit>(SurfacePoint<q2_30>{vs.position, apply<F.normalize_normals>(obj.normal_matrix, mesh.normals[i])},
-                                                            eye, mat, lights);
+                                                            eye, *gouraud_material, *gouraud_lights);
                             vs.flags |= VertexScratch::lit;
                         }
                         corner[k].colour = vs.colour;
@@ -544,7 +632,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         corner[k].normal = n;
                         corner[k].position = scratch[mesh.index[3 * t + k]].position;
                         if (F.gouraud && obj.shading == Shading::gouraud)
-                            corner[k].colour = illuminate<F, unit>(SurfacePoint<q2_30>{corner[k].position, n}, eye, mat, lights);
+                            corner[k].colour = illuminate<F, unit>(SurfacePoint<q2_30>{corner[k].position, n}, eye, *gouraud_material, *gouraud_lights);
                     }
                 }
             }
@@ -552,6 +640,14 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
             // Weights are convex (clipping interpolates), so a weight of exactly one is that corner.
             const bool identity = clip[0]->b[0].raw == q2_30::one().raw && clip[1]->b[1].raw == q2_30::one().raw && clip[2]->b[2].raw == q2_30::one().raw;
             const bool correct = F.perspective_correct && obj.perspective_correct && proj.perspective;
+            if constexpr (F.gouraud && F.gouraud_ramp) {
+                if (ramp) {  // the intensity stepped, its colour from the ramp
+                    std::int32_t values[1][3];
+                    for (int k = 0; k < 3; ++k) values[0][k] = (identity ? corner[k].colour : detail::blend_colour(clip[k]->b, corner)).r.raw;
+                    rasterize<1, false, F.wide_triangles, F.depth_test>(sv, values, window, depth, detail::RampSpans<Format, F.depth_test>{target.frame, band, obj.ramp});
+                    return;
+                }
+            }
             if (F.gouraud && obj.shading == Shading::gouraud && !correct) {
                 // The lecture's Gouraud: colours stepped along the edges and the scanline, in the pixel format's
                 // own levels where it says how (pixel_format.hpp), else as u1_15 colours.

@@ -316,6 +316,159 @@ static_assert(offsetof(GouraudRows, z_stride) == 16 && offsetof(GouraudRows, at)
 }
 #endif
 
+// Gouraud through a colour ramp (ramp.hpp, render.hpp's RampSpans): the rows of one chunk as
+// gouraud_rows_rgb565_asm walks them, with two accumulators, depth and the intensity t, and the colour read
+// from the ramp: entry acc_t >> 19 (ramp_shift<Rgb565>), stored when the depth passes. The same pixels as RampSpans'
+// C++ loop (the QEMU benchmark's checksums equal the host's).
+struct RampRows {
+    const std::int32_t* spans;      // (c0, c1) per row, c0 >= c1 for an empty row
+    const std::int32_t* spans_end;  // past the last row's
+    std::uint16_t* z;               // depth of the current row's column 0
+    std::uint8_t* pixel;            // pixel of the current row's column 0, 2-byte aligned
+    std::int32_t z_stride, pixel_stride;  // bytes from one row to the next (pixel_stride even)
+    const std::uint16_t* ramp;      // the ramp's pixels, 2-byte aligned
+    std::uint32_t unused;
+    std::uint32_t at[2];  // depth and t at the current row's column 0 (modulo 2^32)
+    std::uint32_t dy[2];  // their steps per row
+    std::uint32_t dx[2];  // and per column
+};
+static_assert(offsetof(RampRows, z_stride) == 16 && offsetof(RampRows, ramp) == 24 && offsetof(RampRows, at) == 32 &&
+              offsetof(RampRows, dy) == 40 && offsetof(RampRows, dx) == 48 && sizeof(void*) == 4, "ramp_rows_rgb565_asm: the block's layout");
+inline constexpr int ramp_rows_shift = 19;  // ramp.hpp's ramp_shift<Rgb565>, written into the assembly below (checked there)
+
+#if defined(__ARM_ARCH_6M__)
+// ARMv6-M. In the pixel loop r2 walks the depths (r3 the pixels' offset from them), r0 and r1 are the
+// accumulators, r5 the ramp, r4 and r7 temporaries, r8 and r9 the steps per column, r12 the depths' end; lr
+// the block. Per row: the block's pointers stepped, at += dy, and the starts at + c0·dx.
+[[gnu::naked, gnu::noinline]] inline void ramp_rows_rgb565_asm([[maybe_unused]] RampRows* rows) {
+    asm volatile(
+        ".syntax unified\n\t"
+        "push  {r4-r7, lr}\n\t"
+        "mov   r4, r8\n\t"
+        "mov   r5, r9\n\t"
+        "push  {r4, r5}\n\t"
+        "mov   lr, r0\n\t"
+        "ldr   r4, [r0, #48]\n\t"       // dx
+        "mov   r8, r4\n\t"
+        "ldr   r4, [r0, #52]\n\t"
+        "mov   r9, r4\n\t"
+        "ldr   r5, [r0, #24]\n"          // the ramp
+        "1:\n\t"
+        "mov   r7, lr\n\t"
+        "ldm   r7!, {r0-r3}\n\t"         // spans, spans_end, z, pixel
+        "cmp   r0, r1\n\t"
+        "beq   9f\n\t"
+        "ldm   r0!, {r4, r6}\n\t"        // c0, c1
+        "mov   r1, lr\n\t"
+        "str   r0, [r1]\n\t"
+        "ldm   r7!, {r0, r1}\n\t"        // the strides
+        "adds  r0, r2, r0\n\t"
+        "adds  r1, r3, r1\n\t"
+        "mov   r7, lr\n\t"
+        "str   r0, [r7, #8]\n\t"
+        "str   r1, [r7, #12]\n\t"        // the next row's z and pixel
+        "adds  r7, #32\n\t"               // at
+        "ldr   r0, [r7]\n\t"
+        "ldr   r1, [r7, #8]\n\t"
+        "adds  r1, r0, r1\n\t"
+        "str   r1, [r7]\n\t"
+        "ldr   r1, [r7, #4]\n\t"
+        "push  {r0}\n\t"
+        "ldr   r0, [r7, #12]\n\t"
+        "adds  r0, r1, r0\n\t"
+        "str   r0, [r7, #4]\n\t"
+        "pop   {r0}\n\t"
+        "cmp   r4, r6\n\t"
+        "bge   1b\n\t"                   // an empty span
+        "subs  r3, r3, r2\n\t"           // the pixels' offset from the depths
+        "lsls  r7, r4, #1\n\t"
+        "adds  r2, r2, r7\n\t"           // the depth of c0
+        "subs  r6, r6, r4\n\t"
+        "lsls  r6, r6, #1\n\t"
+        "adds  r6, r2, r6\n\t"
+        "mov   r12, r6\n\t"              // the depths' end
+        "mov   r7, r8\n\t"
+        "muls  r7, r4, r7\n\t"
+        "adds  r0, r0, r7\n\t"           // the starts
+        "mov   r7, r9\n\t"
+        "muls  r7, r4, r7\n\t"
+        "adds  r1, r1, r7\n"
+        "2:\n\t"
+        "lsrs  r4, r0, #14\n\t"
+        "ldrh  r7, [r2]\n\t"
+        "cmp   r4, r7\n\t"
+        "bhs   3f\n\t"
+        "strh  r4, [r2]\n\t"
+        "lsrs  r4, r1, #19\n\t"
+        "lsls  r4, r4, #1\n\t"
+        "ldrh  r4, [r5, r4]\n\t"
+        "strh  r4, [r2, r3]\n"
+        "3:\n\t"
+        "adds  r2, #2\n\t"
+        "add   r0, r8\n\t"
+        "add   r1, r9\n\t"
+        "cmp   r2, r12\n\t"
+        "bne   2b\n\t"
+        "b     1b\n"
+        "9:\n\t"
+        "pop   {r4, r5}\n\t"
+        "mov   r8, r4\n\t"
+        "mov   r9, r5\n\t"
+        "pop   {r4-r7, pc}\n\t"
+        ".syntax divided\n\t");
+}
+#else
+// ARMv7-M. Registers in the pixel loop: r0 and r1 the accumulators, r4 and r5 their steps, r6 the ramp, r9
+// the byte index from -2n up to 0, r10 and r11 the ends of the pixels and the depths, r2 and r12
+// temporaries; lr the block throughout.
+[[gnu::naked, gnu::noinline]] inline void ramp_rows_rgb565_asm([[maybe_unused]] RampRows* rows) {
+    asm volatile(
+        "push  {r4-r11, lr}\n\t"
+        "mov   lr, r0\n\t"
+        "ldr   r6, [lr, #24]\n\t"        // the ramp
+        "ldrd  r4, r5, [lr, #48]\n"       // dx
+        "1:\n\t"
+        "ldm   lr, {r0-r3}\n\t"          // spans, spans_end, z, pixel
+        "cmp   r0, r1\n\t"
+        "beq   9f\n\t"
+        "ldrd  r8, r9, [r0], #8\n\t"     // c0, c1
+        "ldrd  r10, r11, [lr, #16]\n\t"
+        "add   r10, r10, r2\n\t"
+        "add   r11, r11, r3\n\t"
+        "stm   lr, {r0, r1, r10, r11}\n\t"  // the next row's
+        "add   r11, r2, r9, lsl #1\n\t"  // the depths' end
+        "add   r10, r3, r9, lsl #1\n\t"  // the pixels' end
+        "ldrd  r0, r1, [lr, #32]\n\t"    // at
+        "ldrd  r2, r3, [lr, #40]\n\t"
+        "add   r2, r2, r0\n\t"
+        "add   r3, r3, r1\n\t"
+        "strd  r2, r3, [lr, #32]\n\t"    // the next row's at
+        "cmp   r8, r9\n\t"
+        "bge   1b\n\t"                    // an empty span
+        "sub   r9, r8, r9\n\t"
+        "lsl   r9, r9, #1\n\t"            // -2n
+        "mla   r0, r4, r8, r0\n\t"
+        "mla   r1, r5, r8, r1\n"
+        "2:\n\t"
+        "ldrh  r12, [r11, r9]\n\t"
+        "ubfx  r2, r0, #14, #16\n\t"
+        "cmp   r2, r12\n\t"
+        "bhs   3f\n\t"
+        "strh  r2, [r11, r9]\n\t"
+        "lsrs  r2, r1, #19\n\t"
+        "ldrh  r2, [r6, r2, lsl #1]\n\t"
+        "strh  r2, [r10, r9]\n"
+        "3:\n\t"
+        "add   r0, r0, r4\n\t"
+        "add   r1, r1, r5\n\t"
+        "adds  r9, r9, #2\n\t"
+        "bne   2b\n\t"
+        "b     1b\n"
+        "9:\n\t"
+        "pop   {r4-r11, pc}\n\t");
+}
+#endif
+
 }  // namespace glint::detail
 
 #endif
