@@ -31,7 +31,7 @@ target_compile_definitions(test_features PRIVATE GLINT_SCENES="${PROJECT_SOURCE_
 set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
 file(MAKE_DIRECTORY ${baked_dir})
 foreach(pair "standard.toml:baked_standard:4" "standard_specular.toml:baked_specular:3" "firmware_minimal.toml:baked_minimal:4"
-             "firmware_full.toml:baked_full:2")
+             "firmware_full.toml:baked_full:2" "edges_ramp.toml:baked_edges_ramp:2")
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 scene_file)
   list(GET parts 1 baked_name)

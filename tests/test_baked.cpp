@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "../sim/render/prepare.hpp"
+#include "baked_edges_ramp.hpp"
 #include "baked_full.hpp"
 #include "baked_minimal.hpp"
 #include "baked_specular.hpp"
@@ -69,6 +70,25 @@ TEST(Baked, SpecularSceneMatchesTheRunTimeRender) {
         EXPECT_EQ(baked_frame<baked_specular>(frame), runtime_frame<Rgb565>(scene, frame)) << "frame " << frame;
     EXPECT_TRUE(baked_specular::features.phong_specular);
     EXPECT_FALSE(baked_specular::features.blinn_specular);
+}
+
+// Gouraud through colour ramps (glint/ramp.hpp): three objects under one light, drawn through the ramps the
+// compiler made for them (the ring's the red sphere's: the same ka and kd), the same pixels as the run-time
+// render, which builds one per object.
+TEST(Baked, RampSceneMatchesTheRunTimeRender) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/edges_ramp.toml");
+    for (int frame = 0; frame < baked_edges_ramp::frame_count; ++frame)
+        EXPECT_EQ(baked_frame<baked_edges_ramp>(frame), runtime_frame<Rgb565>(scene, frame)) << "frame " << frame;
+    static_assert(baked_edges_ramp::features.gouraud_ramp && baked_edges_ramp::object_count == 3);
+    constexpr auto all = std::make_index_sequence<3>{};
+    const std::uint8_t* const ramps[3] = {detail::baked_ramp_at<baked_edges_ramp>(0, all), detail::baked_ramp_at<baked_edges_ramp>(1, all),
+                                          detail::baked_ramp_at<baked_edges_ramp>(2, all)};
+    EXPECT_NE(ramps[0], nullptr);
+    EXPECT_NE(ramps[1], ramps[0]);
+    EXPECT_EQ(ramps[2], ramps[0]);  // shared
+    // The standard scene's object has one; the specular scene's (a highlight) none.
+    EXPECT_NE(detail::baked_object<baked_standard>(0, 0).ramp, nullptr);
+    EXPECT_EQ(detail::baked_object<baked_specular>(0, 0).ramp, nullptr);
 }
 
 // The size table's two images (tests/firmware): the minimal one is flat shading without a depth buffer

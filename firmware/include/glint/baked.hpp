@@ -38,18 +38,30 @@ struct BakedPose {
 
 namespace detail {
 // The colour ramps (ramp.hpp) of a baked scene's objects, made by the compiler in the scene's own pixel
-// format, for the Gouraud objects where ramp_applies(): only those are instantiated (flash), the others
-// have none.
+// format, for the Gouraud objects where ramp_applies(): only those are instantiated (flash), one per
+// distinct ka and kd (a ramp depends on nothing else of the material); the others have none.
+template <typename Scene>
+constexpr bool baked_has_ramp(std::size_t i) {
+    return Scene::features.gouraud_ramp && Scene::objects[i].shading == Shading::gouraud && ramp_applies(Scene::objects[i].material, Scene::lights);
+}
+// The first object with a ramp whose ka and kd are object I's.
 template <typename Scene, std::size_t I>
-constexpr bool baked_has_ramp() {
-    return Scene::features.gouraud_ramp && Scene::objects[I].shading == Shading::gouraud && ramp_applies(Scene::objects[I].material, Scene::lights);
+constexpr std::size_t baked_ramp_owner() {
+    const Material& m = Scene::objects[I].material;
+    for (std::size_t j = 0; j < I; ++j) {
+        const Material& o = Scene::objects[j].material;
+        bool same = baked_has_ramp<Scene>(j);
+        for (std::size_t c = 0; c < 3; ++c) same = same && o.ka[c].raw == m.ka[c].raw && o.kd[c].raw == m.kd[c].raw;
+        if (same) return j;
+    }
+    return I;
 }
 template <typename Scene, std::size_t I>
 inline constexpr ColourRamp<typename Scene::format> baked_ramp = colour_ramp<typename Scene::format>(Scene::objects[I].material, Scene::lights);
 template <typename Scene, std::size_t I>
 constexpr const std::uint8_t* baked_ramp_of() {
-    if constexpr (baked_has_ramp<Scene, I>()) {
-        return baked_ramp<Scene, I>.bytes;
+    if constexpr (baked_has_ramp<Scene>(I)) {
+        return baked_ramp<Scene, baked_ramp_owner<Scene, I>()>.bytes;
     } else {
         return nullptr;
     }
