@@ -212,6 +212,13 @@ struct RampSpans {
     const std::uint8_t* ramp;
     [[gnu::always_inline]] constexpr void put(std::uint8_t* p, std::uint32_t t) const {
         const std::uint8_t* c = ramp + static_cast<std::size_t>(t >> ramp_shift<Format>) * Format::bytes;
+#if !defined(__ARM_ARCH_6M__)
+        if (!std::is_constant_evaluated()) {
+            __builtin_memcpy(p, c, static_cast<std::size_t>(Format::bytes));  // one load and one store where the size allows
+            return;
+        }
+#endif
+        // (ARMv6-M has no unaligned access: there a two-byte memcpy would be a call.)
         for (std::size_t i = 0; i < static_cast<std::size_t>(Format::bytes); ++i) p[i] = c[i];
     }
     constexpr void operator()(const BasicFragment<1>& fr) const { put(frame.at(fr.x, fr.y - band), fr.value[0]); }
