@@ -128,6 +128,27 @@ struct ColourSteps {
 template <typename Format>
 using Stepping = std::conditional_t<requires { Format::stepped_channels; }, Format, ColourSteps<Format>>;
 
+#if defined(GLINT_ROWS_ASM)
+// The block an assembly rows routine reads (detail/span_asm.hpp: GouraudRows, RampRows), from the rows hook's
+// arguments: the planes' values moved to column 0, so that a span at c0 starts from at + c0·dx.
+template <typename Job, std::size_t M>
+void rows_job(Job& job, const std::int32_t (*spans)[2], int n, const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
+              const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride) {
+    static_assert(sizeof job.at / sizeof job.at[0] == M, "rows_job: one accumulator per plane");
+    job.spans = spans[0];
+    job.spans_end = spans[n];
+    job.z = z;
+    job.pixel = pixel;
+    job.z_stride = 2 * z_stride;
+    job.pixel_stride = pixel_stride;
+    for (std::size_t k = 0; k < M; ++k) {
+        job.at[k] = at[k] - col * dx[k];
+        job.dy[k] = dy[k];
+        job.dx[k] = dx[k];
+    }
+}
+#endif
+
 // Gouraud's pixels: the stepped colours stored in the pixel format (Stepping). An RGB565 span behind the
 // depth test is walked on Cortex-M by the assembly loop (detail/span_asm.hpp), on x86-64 eight pixels at a
 // time with SSE2 (detail/span_sse2.hpp); every other span by the rasterizer, a pixel at a time.
@@ -170,18 +191,8 @@ struct GouraudSpans {
             std::uint8_t* p = frame.at(0, row - band);
             if (!std::is_constant_evaluated() && ((reinterpret_cast<std::uintptr_t>(p) | static_cast<std::uintptr_t>(frame.stride)) & 1u) == 0) {
                 detail::GouraudRows job;
-                job.spans = spans[0];
-                job.spans_end = spans[n];
-                job.z = z;
-                job.pixel = p;
-                job.z_stride = 2 * z_stride;
-                job.pixel_stride = frame.stride;
                 static_assert(M == 4, "GouraudSpans::rows: depth and three channels");
-                for (std::size_t k = 0; k < M; ++k) {
-                    job.at[k] = at[k] - col * dx[k];  // at column 0: the start of a span at c0 is at + c0·dx
-                    job.dy[k] = dy[k];
-                    job.dx[k] = dx[k];
-                }
+                rows_job(job, spans, n, at, dx, dy, col, z, z_stride, p, frame.stride);
                 detail::gouraud_rows_rgb565_asm(&job);
                 return true;
             }
@@ -231,18 +242,8 @@ struct RampSpans {
             if (!std::is_constant_evaluated() &&
                 ((reinterpret_cast<std::uintptr_t>(p) | reinterpret_cast<std::uintptr_t>(ramp) | static_cast<std::uintptr_t>(frame.stride)) & 1u) == 0) {
                 detail::RampRows job;
-                job.spans = spans[0];
-                job.spans_end = spans[n];
-                job.z = z;
-                job.pixel = p;
-                job.z_stride = 2 * z_stride;
-                job.pixel_stride = frame.stride;
+                rows_job(job, spans, n, at, dx, dy, col, z, z_stride, p, frame.stride);
                 job.ramp = reinterpret_cast<const std::uint16_t*>(ramp);
-                for (std::size_t k = 0; k < M; ++k) {
-                    job.at[k] = at[k] - col * dx[k];  // at column 0
-                    job.dy[k] = dy[k];
-                    job.dx[k] = dx[k];
-                }
                 detail::ramp_rows_rgb565_asm(&job);
                 return true;
             }
