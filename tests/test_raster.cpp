@@ -652,3 +652,74 @@ TEST(Culling, MeshWithoutFaceNormalsCullsTheSameFaces) {
         EXPECT_LT(with.size(), 80u) << i;
     }
 }
+
+// A front face nearly edge-on can come out reversed once its vertices are snapped to sub-pixels (the face
+// test is exact in object space; snapping moves each vertex by up to half a sub-pixel). Such a face is still
+// handed to the rasterizer, and it covers the pixels of its snapped triangle whichever the winding: the
+// same fragments as with two vertices swapped. Its swapped twin (a back face) is never drawn with it. The
+// slivers here are random: the reversed case has to be reached many times, and to cover pixels.
+TEST(Culling, FrontFaceReversedBySnappingIsDrawnInThatWinding) {
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> u(-0.8, 0.8), off(-3, 3);
+    Projection proj;
+    proj.perspective = false;
+    Affine identity;
+    for (int k = 0; k < 3; ++k) identity.m[k][k] = q16_16::one();
+    identity.t.z = q16_16::from_raw(-3 << 16);
+    auto q = [](double x) { return q16_16::from_raw(static_cast<std::int32_t>(std::lround(x * 65536))); };
+    auto fragments = [](const ScreenVertex (&s)[3]) {
+        std::vector<std::uint16_t> depth(64 * 48, 0xFFFF);
+        std::vector<int> at;
+        rasterize(s, 64, 48, depth.data(), [&](const Fragment& f) { at.push_back(f.y * 64 + f.x); });
+        std::sort(at.begin(), at.end());
+        return at;
+    };
+    int front_sign = 0;  // the snapped winding of plain front faces, from a large one
+    int reversed = 0, reversed_pixels = 0, front = 0;
+    for (int i = -1; i < 40000; ++i) {
+        Vec3<q16_16> pos[3];
+        if (i < 0) {
+            pos[0] = {q(-0.5), q(-0.5), q(0)};
+            pos[1] = {q(0.5), q(-0.5), q(0)};
+            pos[2] = {q(0), q(0.5), q(0)};
+        } else {
+            // p2 near the line p0 p1 in screen terms: within a few sub-pixels (1 / 512 of a unit across the
+            // 64-pixel width), at a different depth so that the face is nearly edge-on.
+            const double x0 = u(rng), y0 = u(rng), x1 = u(rng), y1 = u(rng), t = (u(rng) + 0.8) / 1.6;
+            const double len = std::hypot(x1 - x0, y1 - y0);
+            if (len < 0.05) continue;
+            const double d = off(rng) / 512;
+            pos[0] = {q(x0), q(y0), q(u(rng))};
+            pos[1] = {q(x1), q(y1), q(u(rng))};
+            pos[2] = {q(x0 + t * (x1 - x0) - d * (y1 - y0) / len), q(y0 + t * (y1 - y0) + d * (x1 - x0) / len), q(u(rng))};
+        }
+        std::uint16_t index[2][3] = {{0, 1, 2}, {0, 2, 1}};
+        bool emitted[2] = {false, false};
+        for (int w = 0; w < 2; ++w) {
+            MeshView mesh{pos, 3, index[w], 1};
+            VertexScratch scratch[3];
+            for_each_screen_triangle(mesh, identity, proj, true, false, 64, 48, scratch,
+                                     [&](std::uint32_t, const Vec3<q2_30>&, const ClipVertex* const (&)[3], const ScreenVertex (&s)[3]) {
+                emitted[w] = true;
+                const std::int64_t area = detail::measure(s).area_signed;
+                if (i < 0) {
+                    front_sign = area > 0 ? 1 : -1;
+                    return;
+                }
+                ++front;
+                const ScreenVertex swapped[3] = {s[0], s[2], s[1]};
+                const auto a = fragments(s), b = fragments(swapped);
+                ASSERT_EQ(a, b) << i;
+                if (area != 0 && (area > 0 ? 1 : -1) != front_sign) {
+                    ++reversed;
+                    reversed_pixels += static_cast<int>(a.size());
+                }
+            });
+        }
+        ASSERT_FALSE(emitted[0] && emitted[1]) << i << ": a face and its reverse both drawn";
+    }
+    ASSERT_NE(front_sign, 0);
+    std::printf("slivers: %d front faces drawn, %d of them reversed by snapping, covering %d pixels\n", front, reversed, reversed_pixels);
+    EXPECT_GT(reversed, 500);
+    EXPECT_GT(reversed_pixels, 100);
+}

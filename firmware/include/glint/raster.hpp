@@ -88,7 +88,7 @@ constexpr I floor_div(I n, I d) {
 // 1/a for 0 < a < 2^62, as m · 2^-shift with m in (2^31, 2^32), within 2^-30: one 32-bit division and two
 // Newton steps per triangle, then scale() is two 32 x 32 -> 64-bit products (UMULL on Cortex-M3).
 struct Reciprocal {
-    std::uint64_t m = 0;
+    std::uint32_t m = 0;  // in [2^31, 2^32)
     int shift = 0;
     constexpr Reciprocal() = default;
     explicit constexpr Reciprocal(std::uint64_t a) {
@@ -102,7 +102,7 @@ struct Reciprocal {
             const std::int64_t c = static_cast<std::int64_t>(r) * (e >> 24) >> 39;
             r = static_cast<std::uint64_t>(static_cast<std::int64_t>(r) + c);
         }
-        m = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : r;
+        m = r > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(r);
         shift = 31 + b;  // 1/a ≈ m / 2^(31 + b)
     }
     // round(g · 2^bits / a) within one unit, for results below 2^62 in magnitude.
@@ -110,9 +110,8 @@ struct Reciprocal {
         const std::uint64_t u = magnitude(g);
         // u·m = hi·2^32 + lo; most numerators are below 2^32, and then hi costs nothing (ARMv6-M calls a
         // library routine for each 64-bit product).
-        const auto m32 = static_cast<std::uint32_t>(m);
-        const std::uint64_t hi = (u >> 32) != 0 ? mul_wide(static_cast<std::uint32_t>(u >> 32), m32) : 0,
-                            lo = mul_wide(static_cast<std::uint32_t>(u), m32);
+        const std::uint64_t hi = (u >> 32) != 0 ? mul_wide(static_cast<std::uint32_t>(u >> 32), m) : 0,
+                            lo = mul_wide(static_cast<std::uint32_t>(u), m);
         const int s = shift - bits;
         std::uint64_t r;
         if (s >= 32) {
@@ -128,7 +127,7 @@ struct Reciprocal {
     // numerator's high word is zero and its shift below 32 (on Cortex-M3 about a quarter of the instructions).
     constexpr std::int64_t scale_narrow(std::int32_t g, std::int32_t sign, int bits) const {
         const int s = shift - bits;
-        const std::uint64_t p = mul_wide(magnitude(g), static_cast<std::uint32_t>(m)) + (std::uint32_t{1} << (s - 1));
+        const std::uint64_t p = mul_wide(magnitude(g), m) + (std::uint32_t{1} << (s - 1));
         std::int64_t v;
         if constexpr (sizeof(void*) >= 8) {
             v = static_cast<std::int64_t>(p >> s);  // one instruction on a 64-bit core

@@ -539,7 +539,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     // Gouraud through the object's colour ramp (ramp.hpp): the vertices' intensity t, as a grey colour, from
     // the model with a white light of unit intensity and a white diffuse material without ambient.
     constexpr bool ramps = F.gouraud_ramp && F.gouraud;
-    const bool ramp = ramps && obj.ramp != nullptr && obj.shading == Shading::gouraud && lights.count == 1 && !mat.has_specular() &&
+    const bool ramp = ramps && obj.ramp != nullptr && obj.shading == Shading::gouraud && ramp_applies(mat, lights) &&
                       !(F.perspective_correct && obj.perspective_correct && proj.perspective);
     struct Unit {
         LightSet<MaxLights> lights{};
