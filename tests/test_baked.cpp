@@ -86,9 +86,11 @@ TEST(Baked, RampSceneMatchesTheRunTimeRender) {
     EXPECT_NE(ramps[0], nullptr);
     EXPECT_NE(ramps[1], ramps[0]);
     EXPECT_EQ(ramps[2], ramps[0]);  // shared
-    // The standard scene's object has one; the specular scene's (a highlight) none.
+    // The standard scene's object has one; so has the specular scene's (Phong under one directional light: the
+    // ramp gives its pixels without a highlight), which the frames above matched.
     EXPECT_NE(detail::baked_object<baked_standard>(0, 0).ramp, nullptr);
-    EXPECT_EQ(detail::baked_object<baked_specular>(0, 0).ramp, nullptr);
+    EXPECT_NE(detail::baked_object<baked_specular>(0, 0).ramp, nullptr);
+    static_assert(baked_specular::features.phong_ramp && !baked_specular::features.gouraud_ramp);
 }
 
 // The size table's two images (tests/firmware): the minimal one is flat shading without a depth buffer

@@ -153,6 +153,107 @@ TEST(Illumination, DirectionalPhongDependsOnlyOnDirections) {
     EXPECT_GT(lit, 20000);  // the cases are lit, not just ambient
 }
 
+// One light: DirectionalPhong's runs (the dot products as polynomials in the pixel's index, exact at the
+// run's first pixel) against the model at each pixel from that pixel's vectors, over runs of 16 pixels whose
+// normals turn by up to 60 degrees and shorten to half (as between a triangle's corners), at positions read
+// at 2^28 to 2^30 per component (as the renderer reads them; 2^25: below the runs' range, the per-pixel
+// model), for n = 1, 32 and 1000 and highlights. Colours within 1, 5 and 12 units of u1_15 (at n = 1000 a
+// 700th of an 8-bit level); diffuse pixels' N·L within 2^-20.
+TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
+    std::mt19937 rng(23);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
+    auto unit = [&](double (&u)[3]) {
+        double r;
+        do {
+            for (double& c : u) c = uni(-1, 1);
+            r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        } while (r < 0.2 || r > 1);
+        for (double& c : u) c /= r;
+    };
+    int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0;
+    const int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
+    double worst_ndl = 0;
+    for (int t = 0; t < 40000; ++t) {
+        LightSet<1> ls{};
+        ls.count = 1;
+        ls.ambient = {u5_11::from_raw(300), u5_11::from_raw(200), u5_11::from_raw(100)};
+        double l[3];
+        unit(l);
+        ls.light[0].direction = {q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[0] * (1 << 30)))), q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[1] * (1 << 30)))),
+                                 q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[2] * (1 << 30))))};
+        ls.light[0].intensity = {u5_11::from_raw(2048), u5_11::from_raw(1800), u5_11::from_raw(2500)};
+        Material m{};
+        m.ka = {u1_15::from_raw(6000), u1_15::from_raw(5000), u1_15::from_raw(3000)};
+        m.kd = {u1_15::from_raw(26000), u1_15::from_raw(16000), u1_15::from_raw(8000)};
+        m.ks = {u1_15::from_raw(16000), u1_15::from_raw(16000), u1_15::from_raw(16000)};
+        m.shininess = &tables[t % 3];
+        const detail::DirectionalPhong<1> model(m, ls, true);
+        // The run's ends: normals near the half-way vector half the time (highlights), positions anywhere.
+        double n0[3], n1[3], p0[3], p1[3];
+        unit(n0);
+        if (t % 2 == 0) {
+            for (int k = 0; k < 3; ++k) n0[k] = l[k] + (k == 2 ? 1 : 0) + uni(-0.3, 0.3);
+            const double r = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
+            for (double& c : n0) c /= r;
+        }
+        for (int k = 0; k < 3; ++k) n1[k] = n0[k] + uni(-0.6, 0.6);
+        const double r1 = std::sqrt(n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]), len1 = uni(0.5, 1);
+        for (double& c : n1) c *= len1 / r1;
+        const double scale = std::ldexp(1.0, t % 7 == 0 ? 25 : 28 + t % 3) * 0.9;  // 2^25: the per-pixel model
+        unit(p0);
+        p0[2] = -std::abs(p0[2]) - 0.3;
+        for (int k = 0; k < 3; ++k) p1[k] = p0[k] + uni(-0.05, 0.05);
+        std::int32_t n[3], gn[3], p[3], gp[3];
+        for (int k = 0; k < 3; ++k) {
+            n[k] = static_cast<std::int32_t>(std::lround(n0[k] * (1 << 30)));
+            gn[k] = static_cast<std::int32_t>(std::lround((n1[k] - n0[k]) * (1 << 30) / 15));
+            p[k] = static_cast<std::int32_t>(std::lround(p0[k] / 1.5 * scale));
+            gp[k] = static_cast<std::int32_t>(std::lround((p1[k] - p0[k]) / 1.5 * scale / 15));
+        }
+        typename detail::DirectionalPhong<1>::RunSteps st;
+        model.run_steps(st, gn, gp);
+        typename detail::DirectionalPhong<1>::Run run;
+        model.start_run(run, st, n, p);
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            std::int32_t ni[3], pi[3];
+            for (int k = 0; k < 3; ++k) {
+                ni[k] = n[k] + static_cast<std::int32_t>(i) * gn[k];
+                pi[k] = p[k] + static_cast<std::int32_t>(i) * gp[k];
+            }
+            const Rgb<u1_15> want = model(ni, pi);
+            Rgb<u1_15> got;
+            std::uint32_t ndl = 0;
+            const auto how = model.at(run, i, false, got, ndl);
+            if (how == detail::DirectionalPhong<1>::Shaded::exact) {
+                ++exact;
+                continue;
+            }
+            ASSERT_EQ(how, detail::DirectionalPhong<1>::Shaded::colour);
+            ++pixels;
+            highlights += want.b.raw > (m.ka[2].raw * 100u >> 11) + ((m.kd[2].raw * 2500u) >> 11) / 2 + 200;
+            for (std::size_t c = 0; c < 3; ++c) {
+                const int d = std::abs(int{got[c].raw} - int{want[c].raw});
+                worst[t % 3] = std::max(worst[t % 3], d);
+                ASSERT_LE(d, bound[t % 3]) << "run " << t << ", pixel " << i << ", channel " << c;
+            }
+            Rgb<u1_15> unused;
+            if (model.at(run, i, true, unused, ndl) == detail::DirectionalPhong<1>::Shaded::diffuse) {
+                ++diffuse;
+                const double nn = double(ni[0]) * ni[0] + double(ni[1]) * ni[1] + double(ni[2]) * ni[2];
+                const double cos_nl = std::max(0.0, (ni[0] * l[0] + ni[1] * l[1] + ni[2] * l[2]) / std::sqrt(nn));
+                worst_ndl = std::max(worst_ndl, std::fabs(ndl / double(1 << 27) - cos_nl));
+            }
+        }
+    }
+    std::printf("Phong runs: %d pixels (%d with a highlight, %d diffuse, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
+                "for n = 1 / 32 / 1000; diffuse N·L within %.2e\n",
+                pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl);
+    EXPECT_GT(highlights, 20000);
+    EXPECT_GT(diffuse, 100000);
+    EXPECT_LE(worst_ndl, std::ldexp(1.0, -20));
+}
+
 // DirectionalPhong's inverse root over its whole range (every 257th argument): within the 2^-22.3 its
 // comment states, and below 2^31 (it is read as Q1.31 and halved into a signed word).
 TEST(Illumination, DirectionalPhongRootWithinItsBound) {

@@ -35,7 +35,7 @@ struct PreparedObject {
     M3 mv_linear{};   // the quantized model_view, in double
     Real3 mv_translate{};
     LightSet<1> ramp_light;  // the scene's ambient and its one light, where has_ramp
-    bool has_ramp = false;   // Gouraud, and ramp_applies(material, the scene's lights): drawn through a colour ramp
+    bool has_ramp = false;   // drawn through a colour ramp: Gouraud where ramp_applies(), Phong where phong_ramp_applies()
     // The colour ramps built so far, one per pixel format (keyed by ramp_key<Format>'s address).
     mutable std::vector<std::pair<const void*, std::vector<std::uint8_t>>> ramps;
     MeshView view() const;

@@ -38,11 +38,14 @@ struct BakedPose {
 
 namespace detail {
 // The colour ramps (ramp.hpp) of a baked scene's objects, made by the compiler in the scene's own pixel
-// format, for the Gouraud objects where ramp_applies(): only those are instantiated (flash), one per
-// distinct ka and kd (a ramp depends on nothing else of the material); the others have none.
+// format, for the Gouraud objects where ramp_applies() and the Phong objects where phong_ramp_applies():
+// only those are instantiated (flash), one per distinct ka and kd (a ramp depends on nothing else of the
+// material); the others have none.
 template <typename Scene>
 constexpr bool baked_has_ramp(std::size_t i) {
-    return Scene::features.gouraud_ramp && Scene::objects[i].shading == Shading::gouraud && ramp_applies(Scene::objects[i].material, Scene::lights);
+    const BakedObject& o = Scene::objects[i];
+    return (Scene::features.gouraud_ramp && o.shading == Shading::gouraud && ramp_applies(o.material, Scene::lights)) ||
+           (Scene::features.phong_ramp && o.shading == Shading::phong && phong_ramp_applies(o.material, Scene::lights));
 }
 // The first object with a ramp whose ka and kd are object I's.
 template <typename Scene, std::size_t I>
@@ -86,7 +89,7 @@ constexpr RenderObject baked_object(int i, int f) {
     ro.shading = o.shading;
     ro.cull_backfaces = o.cull_backfaces;
     ro.perspective_correct = o.perspective_correct;
-    if constexpr (Scene::features.gouraud_ramp) ro.ramp = baked_ramp_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
+    if constexpr (Scene::features.gouraud_ramp || Scene::features.phong_ramp) ro.ramp = baked_ramp_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
     return ro;
 }
 }  // namespace detail

@@ -36,6 +36,9 @@ struct Features {
                                       // The baker turns it off for scenes with positional lights (never taken)
     bool gouraud_ramp = true;         // Gouraud through an object's colour ramp where it has one (ramp.hpp); off:
                                       // every Gouraud object's colours interpolated channel by channel
+    bool phong_ramp = true;           // Phong's pixels without a highlight, under one directional light, through
+                                      // the object's colour ramp where it has one (ramp.hpp); off: their
+                                      // colours formed per pixel
     bool derive_culling = true;       // what back-face culling needs (geometry.hpp), derived where the object
                                       // or its mesh lacks it: the object-space eye (object_eye) and the face
                                       // planes (from the corners); off: the baker supplies both (baked poses

@@ -284,6 +284,116 @@ struct DirectionalPhong {
         }
         return out;
     }
+
+    // One light (count == 1): the model along a run of pixels (up to 16 of a span), its dot products as
+    // polynomials in the pixel's index i instead of formed from the vectors at each pixel. From the vectors at
+    // the run's first pixel, n and v = -p, and their steps per pixel gn and gv (the pixels' vectors are
+    // n + i·gn and v + i·gv, as the planes step them): |n|² = nn0 + i·nn1 + i²·nn2, and so n·v and |v|²;
+    // n·L and L·v are linear. Each coefficient is exact in 64 bits and rounded once to 32 bits: within 16
+    // pixels a value is within 0.5·(1 + 15 + 225) units of the exact one, against values of 2^22 units and
+    // more (|n|² in 2^-30, n·L in 2^-30, at least 2^22; |v|² in 2^30 of v's raw unit squared, below 2^32 as
+    // the positions are read below 2^30 per component, at least 2^24; n·v and L·v in 2^-14 of v's raw unit
+    // times 2^15): relative errors below 2^-15 (|n|²) and 2^-17 (|v|²), near 2^-23 on a smooth mesh at
+    // positions read near 2^30. A pixel whose |n|² or |v|² is below its least takes operator() instead. The coefficients that do not depend on the run's start (those of i², and of i in
+    // the linear ones) are formed once per triangle (RunSteps).
+    struct RunSteps {
+        std::int32_t gn[3], gv[3];
+        std::uint32_t nn2 = 0, vv2 = 0;
+        std::int32_t a1 = 0, nv2 = 0, lv1 = 0;
+    };
+    struct Run {
+        std::uint32_t nn[3];  // |n|², 2^-30 units
+        std::int32_t a[2];    // n·L, 2^-30
+        std::int32_t nv[3];   // n·v, 2^-14 of v's unit (2^15 raw: |v|² = vv in the unit squared)
+        std::uint32_t vv[3];
+        std::int32_t lv[2];  // L·v, as n·v
+    };
+    // How a run's pixel came out (at()).
+    enum class Shaded : std::uint8_t { colour, diffuse, exact };
+    template <typename T>
+    [[gnu::always_inline]] static constexpr std::int32_t round_down(T x, int s) {  // round(x / 2^s) modulo 2^32, s > 0
+        return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>((x + (T{1} << (s - 1))) >> s)));
+    }
+    // A triangle's steps gn (normal) and gp (position, v = -p) per pixel.
+    constexpr void run_steps(RunSteps& st, const std::int32_t (&gn)[3], const std::int32_t (&gp)[3]) const {
+        for (int k = 0; k < 3; ++k) {
+            st.gn[k] = gn[k];
+            st.gv[k] = static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(gp[k]));
+        }
+        st.nn2 = static_cast<std::uint32_t>(round_down(static_cast<std::int64_t>(dot64(st.gn, st.gn)), 30));
+        st.a1 = round_down(static_cast<std::int64_t>(dot64(st.gn, term[0].l)), 30);
+        if (shininess == nullptr) return;
+        st.vv2 = static_cast<std::uint32_t>(round_down(static_cast<std::int64_t>(dot64(st.gv, st.gv)), 30));
+        st.nv2 = round_down(static_cast<std::int64_t>(dot64(st.gn, st.gv)), 31);
+        st.lv1 = round_down(static_cast<std::int64_t>(dot64(term[0].l, st.gv)), 31);
+    }
+    constexpr void start_run(Run& r, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
+        r.nn[0] = static_cast<std::uint32_t>(round_down(static_cast<std::int64_t>(dot64(n, n)), 30));
+        r.nn[1] = static_cast<std::uint32_t>(round_down(2 * static_cast<std::int64_t>(dot64(n, st.gn)), 30));
+        r.nn[2] = st.nn2;
+        r.a[0] = round_down(static_cast<std::int64_t>(dot64(n, term[0].l)), 30);
+        r.a[1] = st.a1;
+        if (shininess == nullptr) return;
+        const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
+                                   static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
+        const auto vv = static_cast<std::int64_t>(dot64(v, v)), vg = 2 * static_cast<std::int64_t>(dot64(v, st.gv));
+        r.vv[0] = static_cast<std::uint32_t>(round_down(vv, 30));
+        r.vv[1] = static_cast<std::uint32_t>(round_down(vg, 30));
+        r.vv[2] = st.vv2;
+        r.nv[0] = round_down(static_cast<std::int64_t>(dot64(n, v)), 31);
+        r.nv[1] = round_down(static_cast<std::int64_t>(dot64(n, st.gv)) + static_cast<std::int64_t>(dot64(st.gn, v)), 31);
+        r.nv[2] = st.nv2;
+        r.lv[0] = round_down(static_cast<std::int64_t>(dot64(term[0].l, v)), 31);
+        r.lv[1] = st.lv1;
+    }
+    // The run's pixel i: Shaded::colour (`colour` holds it), Shaded::diffuse (no highlight: the colour
+    // is Ia·ka + Ip·kd·(N·L), with N·L in `ndl`, 27 fraction bits, at most 1; only when `lit_only` asks, for a
+    // colour ramp, else the colour is formed), or Shaded::exact (|n|² or |v|² too short here: operator()).
+    [[gnu::always_inline]] constexpr Shaded at(const Run& r, std::uint32_t i, bool lit_only, Rgb<u1_15>& colour, std::uint32_t& ndl_out) const {
+        constexpr std::uint32_t least = 1u << 22;
+        const std::uint32_t nn = r.nn[0] + i * (r.nn[1] + i * r.nn[2]);
+        if (nn < least) return Shaded::exact;
+        const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.a[0]) + i * static_cast<std::uint32_t>(r.a[1]));
+        std::uint32_t ndl = 0, x_n = 0;
+        if (a > 0) {
+            // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range; 1/|n| = rn·2^(h - 31).
+            const int h = (32 - bit_length(nn)) >> 1;
+            const std::uint32_t rn = rsqrt31(nn << (2 * h));
+            ndl = (hi(static_cast<std::uint32_t>(a), rn) << h) >> 2;  // cos(N, L), 27 fraction bits
+            if (ndl > (1u << 27)) ndl = 1u << 27;
+            if (shininess != nullptr) {
+                const std::uint32_t vv = r.vv[0] + i * (r.vv[1] + i * r.vv[2]);
+                if (vv < (least << 2)) return Shaded::exact;
+                const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.nv[0]) + i * (static_cast<std::uint32_t>(r.nv[1]) + i * static_cast<std::uint32_t>(r.nv[2])));
+                const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.lv[0]) + i * static_cast<std::uint32_t>(r.lv[1]));
+                // (N·V)|v| / 4 = nv / |n| / 4, 2^-14 units; s = R·V |v| = 2 (N·L)(N·V)|v| - L·V |v|.
+                const auto nvn = static_cast<std::int32_t>(static_cast<std::uint32_t>(hi(nv, static_cast<std::int32_t>(rn >> 1))) << h);
+                const std::int32_t sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nvn) >> 24) - lv;
+                // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
+                if (sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4)) {
+                    const int hv = (32 - bit_length(vv)) >> 1;
+                    const std::uint32_t rv_len = rsqrt31(vv << (2 * hv));  // 1/|v| = rv_len · 2^(hv - 46)
+                    const std::uint32_t rv = (hi(static_cast<std::uint32_t>(sv), rv_len) << hv) >> 2;  // R·V, 26 fraction bits
+                    constexpr std::uint32_t one = std::uint32_t{1} << 26;
+                    const std::int32_t x = static_cast<std::int32_t>(rv >= one ? one << 4 : rv << 4);  // q2_30
+                    x_n = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
+                }
+            }
+        }
+        if (x_n == 0 && lit_only) {
+            ndl_out = ndl;
+            return Shaded::diffuse;
+        }
+        const std::uint32_t d = (ndl + 32u) >> 6;
+        const Term& t = term[0];
+#pragma GCC unroll 3
+        for (std::size_t c = 0; c < 3; ++c) {
+            const std::uint64_t acc = ambient[c] + mul_wide(t.kd[c], d) + mul_wide(t.ks[c], x_n);
+            const auto hw = static_cast<std::uint32_t>(acc >> 32);
+            colour[c] = u1_15::from_raw(static_cast<std::uint16_t>(hw > 32768u ? 32768u : hw));
+        }
+        return Shaded::colour;
+    }
 };
 
 }  // namespace detail

@@ -1,4 +1,5 @@
-// glint/ramp.hpp — Gouraud under one light as one interpolated intensity and a colour ramp.
+// glint/ramp.hpp — Gouraud under one light as one interpolated intensity and a colour ramp; Phong's pixels
+// without a highlight under one directional light through the same ramp.
 //
 // Conventions
 //   - Where an object is lit by one light and has no highlight, the model at a vertex is
@@ -13,6 +14,9 @@
 //     t within w/2 raw units, so each channel within 2^-(ramp_bits + 1) of its full-light value Ip·kd
 //     (RGB565, 10 bits: a 32nd of a 6-bit level; 12 bits: of an 8-bit level); the colour itself is
 //     Ia·ka + t·Ip·kd exact (42 fraction bits), rounded once to u1_15.
+//   - Phong (phong_ramp_applies: one directional light): a pixel where the highlight adds nothing has the
+//     colour Ia·ka + Ip·kd·(N·L), saturated: the entry for t = N·L, read per pixel (not interpolated, so
+//     saturating entries are right too), within the same 2^-(ramp_bits + 1) of the colour.
 //   - Cost: the ramp is built once per object and light set (ramp_entries evaluations of three products),
 //     at compile time for a baked scene; per pixel a shift and a load.
 #pragma once
@@ -64,11 +68,20 @@ constexpr bool ramp_applies(const Material& m, const LightSet<MaxLights>& lights
     return true;
 }
 
-// The ramp of material m under `lights` (ramp_applies(m, lights): else every entry is the ambient colour).
+// Whether material m under `lights` has a ramp when Phong-shaded: one directional light. The ramp is then
+// the colour of the pixels without a highlight as a function of t = N·L (each entry saturated where a
+// channel passes 1: per pixel a ramp is read, not interpolated).
+template <int MaxLights>
+constexpr bool phong_ramp_applies(const Material&, const LightSet<MaxLights>& lights) {
+    return lights.count == 1 && lights.light[0].type == LightType::directional;
+}
+
+// The ramp of material m under `lights`: Ia·ka + t·Ip·kd, saturated (one light: else every entry is the
+// ambient colour).
 template <typename Format, int MaxLights>
 constexpr ColourRamp<Format> colour_ramp(const Material& m, const LightSet<MaxLights>& lights) {
     ColourRamp<Format> r{};
-    const bool lit = ramp_applies(m, lights);
+    const bool lit = lights.count == 1;
     std::uint64_t ambient[3], full[3];
     for (std::size_t c = 0; c < 3; ++c) {
         ambient[c] = std::uint64_t{lights.ambient[c].raw} * m.ka[c].raw;

@@ -246,6 +246,11 @@ struct AttributePlanes {
     static constexpr int read_shift = frac + 1;
     std::uint64_t base[n] = {}, gx[n] = {}, gy[n] = {};
     std::int32_t step[n] = {};
+    // The values in 32 bits (modulo 2^32): exact at pixel (ox, oy), the box's first, and stepped from there by
+    // `step` per column and `step_y` per row, each within half a unit: a pixel (dx, dy) from it is within
+    // (|dx| + |dy| + 1) / 2 units of exact (near(); a narrow triangle is below 1024 pixels across).
+    std::int32_t at_o[n] = {}, step_y[n] = {};
+    int ox = 0, oy = 0;
 
     // values[k][0..2] at the vertices; shifts[k] in [0, frac + 1] (frac + 1: read halved).
     constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n]) {
@@ -269,7 +274,19 @@ struct AttributePlanes {
             base[k] = b << up;
             gx[k] = ux << (4 + up);
             gy[k] = uy << (4 + up);
+            step_y[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(round_shift(static_cast<std::int64_t>(uy << 4), shift))));
         }
+        ox = box.minx < 0 ? 0 : box.minx >> 4;  // (pixels drawn are on the screen: right of and below it)
+        oy = box.miny < 0 ? 0 : box.miny >> 4;
+        exact(ox, oy, at_o);
+    }
+
+    // The values at pixel (x, y) from at_o and the steps (see at_o).
+    [[gnu::always_inline]] constexpr void near(int x, int y, std::int32_t (&out)[n]) const {
+        const auto dx = static_cast<std::uint32_t>(x - ox), dy = static_cast<std::uint32_t>(y - oy);
+#pragma GCC unroll 8
+        for (std::size_t k = 0; k < n; ++k)
+            out[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(at_o[k]) + dx * static_cast<std::uint32_t>(step[k]) + dy * static_cast<std::uint32_t>(step_y[k]));
     }
 
     // The exact values at pixel (x, y).

@@ -9,8 +9,10 @@
 //     triangles), colours interpolated. Phong: normals and positions interpolated, the normal renormalised
 //     and the model evaluated at every pixel, with the per-pixel eye vector. When every light is directional
 //     (and Features::phong_directional), normal and position are read from exact planes (raster.hpp's
-//     AttributePlanes) and the model is detail::DirectionalPhong (illumination.hpp); otherwise exact
-//     weights per pixel and illuminate().
+//     AttributePlanes) and the model is detail::DirectionalPhong (illumination.hpp): under one light along
+//     runs of up to 16 pixels whose dot products are polynomials in the pixel's index (DirectionalPhong::Run),
+//     the pixels without a highlight read from the object's colour ramp of N·L where it has one
+//     (Features::phong_ramp, ramp.hpp); otherwise exact weights per pixel and illuminate().
 //   - Back faces: by the face's plane against the eye in object space (geometry.hpp ObjectEye), three 32 x
 //     32-bit products per triangle before any of its vertices is transformed; the vertices of back faces
 //     alone are never transformed (VertexScratch::transformed).
@@ -273,23 +275,48 @@ struct RampSpans {
 
 // Phong's pixels under directional lights: the normal and the position from exact planes (raster.hpp's
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
-// the model by DirectionalPhong. The rasterizer hands over whole spans (span()); the walk and the model are
+// the model by DirectionalPhong. Under one light (`steps` given) in runs of `anchor` pixels instead, each
+// run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
+// DirectionalPhong::at (one inverse root; without a highlight an entry of `ramp`, if given). The rasterizer hands over whole spans (span()); the walk and the model are
 // functions of their own (the model needs every register, the walk keeps its six values and the depth in
 // its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a fragment
 // callback, or than the model inlined into the walk.
 template <typename Format, bool Depth, int MaxLights>
 struct PhongSpans {
     using Planes = AttributePlanes<6>;
+    using Model = DirectionalPhong<MaxLights>;
     static constexpr std::size_t M = plane_array<0, Depth>;
     const Planes& planes;
-    const DirectionalPhong<MaxLights>& model;
+    const Model& model;
     FrameView<Format> frame;
     int band;
+    const typename Model::RunSteps* steps = nullptr;  // one light: the model along runs of pixels (Model::Run)
+    const std::uint8_t* ramp = nullptr;               // with steps: the colour without a highlight, from N·L (ramp.hpp)
     template <bool Test>
     [[gnu::noinline]] constexpr bool span(int row, int c0, int c1, [[maybe_unused]] std::uint16_t* z,
                                           [[maybe_unused]] const std::uint32_t (&start)[M], [[maybe_unused]] const std::uint32_t (&step)[M]) const {
         std::uint8_t* p = frame.at(c0, row - band);
         [[maybe_unused]] std::uint32_t zacc = Depth ? start[0] : 0;
+        if (steps != nullptr) {  // runs of pixels, the model's dot products as polynomials (DirectionalPhong::Run)
+            for (int c = c0; c < c1;) {
+                const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
+                typename Model::Run run;
+                start_run(run, c, row);
+                for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(len); ++i, p += Format::bytes) {
+                    bool draw = true;
+                    if constexpr (Test) {
+                        const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
+                        zacc += step[0];
+                        draw = z16 < *z;
+                        if (draw) *z = z16;
+                        ++z;
+                    }
+                    if (draw) pixel_run(p, run, i, c, row);
+                }
+                c += len;
+            }
+            return true;
+        }
         for (int c = c0; c < c1;) {
             std::int32_t v[6];
             planes.exact(c, row, v);
@@ -316,6 +343,34 @@ struct PhongSpans {
     // A function of its own: the model needs every register, the span's walk keeps its own.
     [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
         Format::store(p, model(n, q));
+    }
+    [[gnu::noinline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
+        std::int32_t v[6];
+        planes.near(c, row, v);
+        const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
+        model.start_run(run, *steps, n, q);
+    }
+    // Pixel i of the run from column c: without a highlight, the ramp's entry where there is a ramp.
+    [[gnu::noinline]] constexpr void pixel_run(std::uint8_t* p, const typename Model::Run& run, std::uint32_t i, int c, int row) const {
+        Rgb<u1_15> colour;
+        std::uint32_t ndl = 0;
+        switch (model.at(run, i, ramp != nullptr, colour, ndl)) {
+            case Model::Shaded::diffuse: {
+                // The ramp's entry for t = N·L as a stepped u1_15 value (with half a unit) would be read.
+                const std::uint8_t* e = ramp + static_cast<std::size_t>(((ndl << 2) + (1u << (step_bits - 1))) >> ramp_shift<Format>) * Format::bytes;
+                for (std::size_t k = 0; k < static_cast<std::size_t>(Format::bytes); ++k) p[k] = e[k];
+                return;
+            }
+            case Model::Shaded::exact: {
+                std::int32_t v[6];
+                planes.exact(c + static_cast<int>(i), row, v);
+                const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
+                colour = model(n, q);
+                break;
+            }
+            case Model::Shaded::colour: break;
+        }
+        Format::store(p, colour);
     }
     constexpr void operator()(const BasicFragment<0>&) const {}  // never called: span() walks every span
 };
@@ -580,6 +635,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     // A Blinn-Phong highlight needs the half vector's root per pixel: the general path (unless Blinn-Phong is not
     // compiled in, when it adds nothing).
     const bool fast_specular = !mat.has_specular() || mat.model == SpecularModel::phong || !F.blinn_specular;
+    // Phong under one directional light: the pixels without a highlight from the object's ramp, if given.
+    const bool phong_ramp = F.phong_ramp && obj.ramp != nullptr && obj.shading == Shading::phong && phong_ramp_applies(mat, lights);
     struct NoModel {
         constexpr NoModel(const Material&, const LightSet<MaxLights>&, bool) {}
     };
@@ -696,6 +753,23 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
                         const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift});
                         detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
+                        // One light: runs of pixels (DirectionalPhong::Run), where the corners' normals are below
+                        // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex).
+                        typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
+                        if (model.count == 1) {
+                            std::uint64_t n_max = 0;
+                            for (int k = 0; k < 3; ++k) {
+                                const std::int32_t n[3] = {values[0][k], values[1][k], values[2][k]};
+                                const std::uint64_t nk = model.dot64(n, n);
+                                n_max = nk > n_max ? nk : n_max;
+                            }
+                            if (n_max < (std::uint64_t{1} << 61)) {
+                                const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
+                                model.run_steps(steps, gn, gq);
+                                shade.steps = &steps;
+                                if (phong_ramp) shade.ramp = obj.ramp;
+                            }
+                        }
                         // The box is measured already (and narrow, with an area): the 32-bit walk directly.
                         detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, box, nullptr, window, depth, shade);
                         return;
