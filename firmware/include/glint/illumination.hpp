@@ -294,8 +294,9 @@ struct DirectionalPhong {
     // more (|n|² in 2^-30, n·L in 2^-30, at least 2^22; |v|² in 2^30 of v's raw unit squared, below 2^32 as
     // the positions are read below 2^30 per component, at least 2^24; n·v and L·v in 2^-14 of v's raw unit
     // times 2^15): relative errors below 2^-15 (|n|²) and 2^-17 (|v|²), near 2^-23 on a smooth mesh at
-    // positions read near 2^30. A pixel whose |n|² or |v|² is below its least takes operator() instead. The coefficients that do not depend on the run's start (those of i², and of i in
-    // the linear ones) are formed once per triangle (RunSteps).
+    // positions read near 2^30. A pixel whose |n|² or |v|² is below its least takes operator() instead.
+    // The coefficients that do not depend on the run's start (those of i², and of i in the linear ones) are
+    // formed once per triangle (RunSteps).
     struct RunSteps {
         std::int32_t gn[3], gv[3];
         std::uint32_t nn2 = 0, vv2 = 0;
@@ -310,9 +311,10 @@ struct DirectionalPhong {
     };
     // How a run's pixel came out (at()).
     enum class Shaded : std::uint8_t { colour, diffuse, exact };
-    template <typename T>
-    [[gnu::always_inline]] static constexpr std::int32_t round_down(T x, int s) {  // round(x / 2^s) modulo 2^32, s > 0
-        return static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>((x + (T{1} << (s - 1))) >> s)));
+    // round(x / 2^s) modulo 2^32 for x modulo 2^64 (a dot64 sum), 0 < s <= 32: the bits s to s + 31 of
+    // x + 2^(s-1), whatever x's sign.
+    [[gnu::always_inline]] static constexpr std::int32_t round_down(std::uint64_t x, int s) {
+        return static_cast<std::int32_t>(static_cast<std::uint32_t>((x + (std::uint64_t{1} << (s - 1))) >> s));
     }
     // A triangle's steps gn (normal) and gp (position, v = -p) per pixel.
     constexpr void run_steps(RunSteps& st, const std::int32_t (&gn)[3], const std::int32_t (&gp)[3]) const {
@@ -320,30 +322,30 @@ struct DirectionalPhong {
             st.gn[k] = gn[k];
             st.gv[k] = static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(gp[k]));
         }
-        st.nn2 = static_cast<std::uint32_t>(round_down(static_cast<std::int64_t>(dot64(st.gn, st.gn)), 30));
-        st.a1 = round_down(static_cast<std::int64_t>(dot64(st.gn, term[0].l)), 30);
+        st.nn2 = static_cast<std::uint32_t>(round_down(dot64(st.gn, st.gn), 30));
+        st.a1 = round_down(dot64(st.gn, term[0].l), 30);
         if (shininess == nullptr) return;
-        st.vv2 = static_cast<std::uint32_t>(round_down(static_cast<std::int64_t>(dot64(st.gv, st.gv)), 30));
-        st.nv2 = round_down(static_cast<std::int64_t>(dot64(st.gn, st.gv)), 31);
-        st.lv1 = round_down(static_cast<std::int64_t>(dot64(term[0].l, st.gv)), 31);
+        st.vv2 = static_cast<std::uint32_t>(round_down(dot64(st.gv, st.gv), 30));
+        st.nv2 = round_down(dot64(st.gn, st.gv), 31);
+        st.lv1 = round_down(dot64(term[0].l, st.gv), 31);
     }
     constexpr void start_run(Run& r, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
-        r.nn[0] = static_cast<std::uint32_t>(round_down(static_cast<std::int64_t>(dot64(n, n)), 30));
-        r.nn[1] = static_cast<std::uint32_t>(round_down(2 * static_cast<std::int64_t>(dot64(n, st.gn)), 30));
+        r.nn[0] = static_cast<std::uint32_t>(round_down(dot64(n, n), 30));
+        r.nn[1] = static_cast<std::uint32_t>(round_down(2 * dot64(n, st.gn), 30));
         r.nn[2] = st.nn2;
-        r.a[0] = round_down(static_cast<std::int64_t>(dot64(n, term[0].l)), 30);
+        r.a[0] = round_down(dot64(n, term[0].l), 30);
         r.a[1] = st.a1;
         if (shininess == nullptr) return;
         const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
                                    static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
-        const auto vv = static_cast<std::int64_t>(dot64(v, v)), vg = 2 * static_cast<std::int64_t>(dot64(v, st.gv));
+        const std::uint64_t vv = dot64(v, v), vg = 2 * dot64(v, st.gv);
         r.vv[0] = static_cast<std::uint32_t>(round_down(vv, 30));
         r.vv[1] = static_cast<std::uint32_t>(round_down(vg, 30));
         r.vv[2] = st.vv2;
-        r.nv[0] = round_down(static_cast<std::int64_t>(dot64(n, v)), 31);
-        r.nv[1] = round_down(static_cast<std::int64_t>(dot64(n, st.gv)) + static_cast<std::int64_t>(dot64(st.gn, v)), 31);
+        r.nv[0] = round_down(dot64(n, v), 31);
+        r.nv[1] = round_down(dot64(n, st.gv) + dot64(st.gn, v), 31);
         r.nv[2] = st.nv2;
-        r.lv[0] = round_down(static_cast<std::int64_t>(dot64(term[0].l, v)), 31);
+        r.lv[0] = round_down(dot64(term[0].l, v), 31);
         r.lv[1] = st.lv1;
     }
     // The run's pixel i: Shaded::colour (`colour` holds it), Shaded::diffuse (no highlight: the colour
