@@ -277,10 +277,11 @@ struct RampSpans {
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
 // the model by DirectionalPhong. Under one light (`steps` given) in runs of `anchor` pixels instead, each
 // run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
-// DirectionalPhong::at (one inverse root; without a highlight an entry of `ramp`, if given). The rasterizer hands over whole spans (span()); the walk and the model are
-// functions of their own (the model needs every register, the walk keeps its six values and the depth in
-// its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a fragment
-// callback, or than the model inlined into the walk.
+// DirectionalPhong::at (one inverse root; without a highlight an entry of `ramp`, if given). The rasterizer
+// hands over whole spans (span()); the walk and the model are functions of their own (the model needs every
+// register, the walk keeps its values and the depth in its own): in the QEMU benchmark (tests/mcu,
+// bench_phong on Cortex-M3) fewer instructions than a fragment callback, than the model inlined into the
+// walk, or than the depth test of a whole run first and its pixels then shaded in one call.
 template <typename Format, bool Depth, int MaxLights>
 struct PhongSpans {
     using Planes = AttributePlanes<6>;
