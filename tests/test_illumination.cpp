@@ -223,13 +223,10 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
             }
             const Rgb<u1_15> want = model(ni, pi);
             Rgb<u1_15> got;
-            std::uint32_t ndl = 0;
-            const auto how = model.at(run, i, false, got, ndl);
-            if (how == detail::DirectionalPhong<1>::Shaded::exact) {
+            if (!model.at(run, i, got)) {
                 ++exact;
                 continue;
             }
-            ASSERT_EQ(how, detail::DirectionalPhong<1>::Shaded::colour);
             ++pixels;
             highlights += want.b.raw > (m.ka[2].raw * 100u >> 11) + ((m.kd[2].raw * 2500u) >> 11) / 2 + 200;
             for (std::size_t c = 0; c < 3; ++c) {
@@ -237,21 +234,137 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                 worst[t % 3] = std::max(worst[t % 3], d);
                 ASSERT_LE(d, bound[t % 3]) << "run " << t << ", pixel " << i << ", channel " << c;
             }
-            Rgb<u1_15> unused;
-            if (model.at(run, i, true, unused, ndl) == detail::DirectionalPhong<1>::Shaded::diffuse) {
+            // N·L as the ramp reads it (run_ndl), from the run's |n|² and n·L at i.
+            const std::uint32_t nn_i = run.nn[0] + i * (run.nn[1] + i * run.nn[2]);
+            const auto a_i = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a[0]) + i * static_cast<std::uint32_t>(run.a[1]));
+            if (a_i > 0) {
                 ++diffuse;
+                int h = 0;
+                std::uint32_t rn = 0;
+                const std::uint32_t ndl = detail::DirectionalPhong<1>::run_ndl(nn_i, a_i, h, rn);
                 const double nn = double(ni[0]) * ni[0] + double(ni[1]) * ni[1] + double(ni[2]) * ni[2];
                 const double cos_nl = std::max(0.0, (ni[0] * l[0] + ni[1] * l[1] + ni[2] * l[2]) / std::sqrt(nn));
                 worst_ndl = std::max(worst_ndl, std::fabs(ndl / double(1 << 27) - cos_nl));
             }
         }
     }
-    std::printf("Phong runs: %d pixels (%d with a highlight, %d diffuse, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
-                "for n = 1 / 32 / 1000; diffuse N·L within %.2e\n",
+    std::printf("Phong runs: %d pixels (%d with a highlight, %d lit, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
+                "for n = 1 / 32 / 1000; N·L within %.2e\n",
                 pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl);
     EXPECT_GT(highlights, 20000);
     EXPECT_GT(diffuse, 100000);
     EXPECT_LE(worst_ndl, std::ldexp(1.0, -20));
+}
+
+// DirectionalPhong::highlight_free: a triangle it passes shows no highlight anywhere. Over random triangles
+// (corner normals spread up to 0.3 about a direction near the highlight half the time, unit or, a quarter of
+// the time, of lengths 0.5 to 1;
+// positions spread up to 0.15 of the depth about a point 0.3 to 2 units away), at random convex combinations of the corners:
+// R·V (double) below the table's window, and the model's colour equal to the model's without its specular
+// term, which is what the renderer draws for such a triangle. Also prints how many triangles it passes.
+TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
+    std::mt19937 rng(41);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
+    auto normalise = [](double (&u)[3], double len) {
+        const double r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (double& c : u) c *= len / r;
+    };
+    auto unit = [&](double (&u)[3]) {
+        double r;
+        do {
+            for (double& c : u) c = uni(-1, 1);
+            r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        } while (r < 0.2 || r > 1);
+        normalise(u, 1);
+    };
+    int passed[3] = {}, tried[3] = {}, rejected_with_highlight = 0, samples = 0;
+    double closest = -2;  // the largest R·V - r0 seen in a passed triangle
+    for (int t = 0; t < 30000; ++t) {
+        LightSet<1> ls{};
+        ls.count = 1;
+        ls.ambient = {u5_11::from_raw(300), u5_11::from_raw(200), u5_11::from_raw(100)};
+        double l[3];
+        unit(l);
+        auto q = [](double x) { return q2_30::from_raw(static_cast<std::int32_t>(std::lround(x * (1 << 30)))); };
+        ls.light[0].direction = {q(l[0]), q(l[1]), q(l[2])};
+        ls.light[0].intensity = {u5_11::from_raw(2048), u5_11::from_raw(1800), u5_11::from_raw(2500)};
+        Material m{};
+        m.ka = {u1_15::from_raw(6000), u1_15::from_raw(5000), u1_15::from_raw(3000)};
+        m.kd = {u1_15::from_raw(26000), u1_15::from_raw(16000), u1_15::from_raw(8000)};
+        m.ks = {u1_15::from_raw(16000), u1_15::from_raw(16000), u1_15::from_raw(16000)};
+        const PowerTable<>& table = tables[t % 3];
+        m.shininess = &table;
+        const detail::DirectionalPhong<1> model(m, ls, true), diffuse(m, ls, false);
+        const double r0 = (std::ldexp(1.0, 30) - std::ldexp(double(table.tk_end), table.shift)) / std::ldexp(1.0, 30);
+        // The triangle: its centre point and its normals' direction (near the half vector half the time).
+        double pc[3], nc[3];
+        unit(pc);
+        normalise(pc, uni(0.3, 2));
+        pc[2] = -std::abs(pc[2]);
+        if (t % 2 == 0) {
+            for (int k = 0; k < 3; ++k) nc[k] = l[k] - pc[k] / std::sqrt(pc[0] * pc[0] + pc[1] * pc[1] + pc[2] * pc[2]) + uni(-0.5, 0.5);
+            normalise(nc, 1);
+        } else {
+            unit(nc);
+        }
+        const double n_spread = uni(0, 0.3), p_spread = uni(0, 0.15), scale = std::ldexp(1.0, 16 + t % 5);
+        std::int32_t n[3][3], p[3][3];
+        for (int k = 0; k < 3; ++k) {
+            double nk[3], pk[3];
+            for (int j = 0; j < 3; ++j) {
+                nk[j] = nc[j] + uni(-n_spread, n_spread);
+                pk[j] = pc[j] + uni(-p_spread, p_spread) * std::abs(pc[2]);
+            }
+            normalise(nk, t % 4 == 3 ? uni(0.5, 1) : 1);
+            for (int j = 0; j < 3; ++j) {
+                n[k][j] = static_cast<std::int32_t>(std::lround(nk[j] * (1 << 30)));
+                p[k][j] = static_cast<std::int32_t>(std::lround(pk[j] * scale));
+            }
+        }
+        const bool free = model.highlight_free(n, p);
+        ++tried[t % 3];
+        passed[t % 3] += free;
+        bool highlight = false;
+        for (int s = 0; s < 60; ++s) {
+            double w[3];
+            if (s < 3) {
+                w[0] = w[1] = w[2] = 0;
+                w[s] = 1;
+            } else {
+                w[0] = uni(0, 1), w[1] = uni(0, 1 - w[0]), w[2] = 1 - w[0] - w[1];
+            }
+            std::int32_t ni[3], pi[3];
+            double nd[3], vd[3];
+            for (int j = 0; j < 3; ++j) {
+                nd[j] = w[0] * n[0][j] + w[1] * n[1][j] + w[2] * n[2][j];
+                vd[j] = -(w[0] * p[0][j] + w[1] * p[1][j] + w[2] * p[2][j]);
+                ni[j] = static_cast<std::int32_t>(std::lround(nd[j]));
+                pi[j] = static_cast<std::int32_t>(std::lround(-vd[j]));
+            }
+            normalise(nd, 1);
+            normalise(vd, 1);
+            const double ndl = nd[0] * l[0] + nd[1] * l[1] + nd[2] * l[2], ndv = nd[0] * vd[0] + nd[1] * vd[1] + nd[2] * vd[2];
+            const double rv = 2 * ndl * ndv - (l[0] * vd[0] + l[1] * vd[1] + l[2] * vd[2]);
+            highlight = highlight || (ndl > 0 && rv >= r0);
+            if (!free) continue;
+            ++samples;
+            closest = std::max(closest, rv - r0);
+            ASSERT_LT(rv, r0) << "triangle " << t << ", sample " << s;
+            const Rgb<u1_15> with = model(ni, pi), without = diffuse(ni, pi);
+            for (std::size_t c = 0; c < 3; ++c) ASSERT_EQ(with[c].raw, without[c].raw) << "triangle " << t << ", sample " << s << ", channel " << c;
+        }
+        rejected_with_highlight += !free && highlight;
+    }
+    std::printf("highlight_free: passed %d / %d / %d of %d / %d / %d triangles for n = 1 / 32 / 1000 (%d samples); %d rejected "
+                "with a highlight seen; closest passed R·V - r0 = %.4f\n",
+                passed[0], passed[1], passed[2], tried[0], tried[1], tried[2], samples, rejected_with_highlight, closest);
+    // Not vacuous: it passes a share of these triangles (the wider half of the spreads are past its ρ <= 1/4),
+    // some within 0.02 of the window, and it rejects the ones with a highlight.
+    EXPECT_GT(passed[1], tried[1] / 5);
+    EXPECT_GT(passed[2], tried[2] / 3);
+    EXPECT_GT(closest, -0.02);
+    EXPECT_GT(rejected_with_highlight, 10000);
 }
 
 // DirectionalPhong's inverse root over its whole range (every 257th argument): within the 2^-22.3 its

@@ -267,9 +267,7 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
     // Gouraud objects under one light without a highlight, and Phong objects under one directional light:
     // drawn through a colour ramp (glint/ramp.hpp).
     for (PreparedObject& o : out.objects) {
-        const glint::Shading s = o.core_shading();
-        if (!(s == glint::Shading::gouraud && ramp_applies(o.material, out.lights)) && !(s == glint::Shading::phong && phong_ramp_applies(o.material, out.lights)))
-            continue;
+        if (!glint::ramp_serves(o.core_shading(), o.material, out.lights)) continue;
         o.ramp_light.ambient = out.lights.ambient;
         o.ramp_light.light[0] = out.lights.light[0];
         o.ramp_light.count = 1;

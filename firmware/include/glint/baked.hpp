@@ -38,14 +38,12 @@ struct BakedPose {
 
 namespace detail {
 // The colour ramps (ramp.hpp) of a baked scene's objects, made by the compiler in the scene's own pixel
-// format, for the Gouraud objects where ramp_applies() and the Phong objects where phong_ramp_applies():
-// only those are instantiated (flash), one per distinct ka and kd (a ramp depends on nothing else of the
-// material); the others have none.
+// format, for the objects ramp_serves() (render.hpp) names: only those are instantiated (flash), one per
+// distinct ka and kd (a ramp depends on nothing else of the material); the others have none.
 template <typename Scene>
 constexpr bool baked_has_ramp(std::size_t i) {
     const BakedObject& o = Scene::objects[i];
-    return (Scene::features.gouraud_ramp && o.shading == Shading::gouraud && ramp_applies(o.material, Scene::lights)) ||
-           (Scene::features.phong_ramp && o.shading == Shading::phong && phong_ramp_applies(o.material, Scene::lights));
+    return ramp_serves<Scene::features>(o.shading, o.material, Scene::lights);
 }
 // The first object with a ramp whose ka and kd are object I's.
 template <typename Scene, std::size_t I>

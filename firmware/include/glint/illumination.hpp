@@ -301,6 +301,7 @@ struct DirectionalPhong {
         std::int32_t gn[3], gv[3];
         std::uint32_t nn2 = 0, vv2 = 0;
         std::int32_t a1 = 0, nv2 = 0, lv1 = 0;
+        bool view = false;  // the view's coefficients formed (specular, and a highlight can show)
     };
     struct Run {
         std::uint32_t nn[3];  // |n|², 2^-30 units
@@ -309,22 +310,86 @@ struct DirectionalPhong {
         std::uint32_t vv[3];
         std::int32_t lv[2];  // L·v, as n·v
     };
-    // How a run's pixel came out (at()).
-    enum class Shaded : std::uint8_t { colour, diffuse, exact };
     // round(x / 2^s) modulo 2^32 for x modulo 2^64 (a dot64 sum), 0 < s <= 32: the bits s to s + 31 of
     // x + 2^(s-1), whatever x's sign.
     [[gnu::always_inline]] static constexpr std::int32_t round_down(std::uint64_t x, int s) {
         return static_cast<std::int32_t>(static_cast<std::uint32_t>((x + (std::uint64_t{1} << (s - 1))) >> s));
     }
-    // A triangle's steps gn (normal) and gp (position, v = -p) per pixel.
-    constexpr void run_steps(RunSteps& st, const std::int32_t (&gn)[3], const std::int32_t (&gp)[3]) const {
+    // Whether no pixel of a triangle can show a highlight, from its corners' normals n[k] (q2_30 raw, any
+    // length) and positions p[k] (raw, any common scale): true only if R·V stays below the power table's
+    // window (r0, less 2^-10 for the pixels' own roundings) wherever the normal and the eye vector are
+    // convex combinations of the corners' (every pixel of the triangle, as the planes interpolate them). A
+    // pixel's colour is then Ia·ka + Ip·kd·(N·L), as this model without its specular term gives it.
+    // Why it holds: turning the normal by an angle d turns R by at most 2d (a reflection's axis turned by d is
+    // a rotation by 2d), and turning V by d turns it by d; |cos a - cos b| <= |a - b|. So R·V <= R·V(axes) +
+    // 2 dn + dv, where the axes are the corners' sums and dn, dv the half-angles of cones about them that hold
+    // the corners (then every convex combination: a cone is convex). sin d <= |x - a| / |a| for a corner x
+    // (the distance from a to x's line), and asin s <= 1.0107 s for s <= 1/4. The two angles are combined
+    // without roots: (2 dn + dv)² <= (4/3)(2 dn)² + 4 dv². Cost on Cortex-M3: two inverse roots and some
+    // twenty 64-bit products per triangle (tests/test_illumination.cpp checks the claim against the model).
+    [[gnu::noinline]] constexpr bool highlight_free(const std::int32_t (&n)[3][3], const std::int32_t (&p)[3][3]) const {
+        if (shininess == nullptr) return true;
+        if (count != 1) return false;
+        const std::int64_t r0 = ((std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift)) >> 4;  // 26 fraction bits
+        // The axis (the corners' sum, negated for positions: v = -p) and the largest |3 x_k - axis|², from
+        // the corners shifted right until they are below 2^27 (32-bit sums; the shift's rounding is below
+        // 2^-24 of the axis, inside the margin). ρ = |3 x_k - axis| / |axis| is the sine bound above.
+        struct Cone {
+            std::int32_t axis[3];
+            std::uint64_t axis2 = 0, spread2 = 0;
+        };
+        auto cone = [](const std::int32_t (&x)[3][3], bool negate, Cone& c) {
+            std::uint32_t m = 0;
+            for (int k = 0; k < 3; ++k)
+                for (int j = 0; j < 3; ++j) m |= static_cast<std::uint32_t>(x[k][j] < 0 ? ~x[k][j] : x[k][j]);
+            const int sh = bit_length(m) > 27 ? bit_length(m) - 27 : 0;
+            std::int32_t y[3][3], s[3];
+            for (int j = 0; j < 3; ++j) {
+                for (int k = 0; k < 3; ++k) y[k][j] = x[k][j] >> sh;
+                s[j] = y[0][j] + y[1][j] + y[2][j];
+                c.axis[j] = negate ? -s[j] : s[j];
+            }
+            c.axis2 = dot64(c.axis, c.axis);
+            for (int k = 0; k < 3; ++k) {
+                const std::int32_t d[3] = {3 * y[k][0] - s[0], 3 * y[k][1] - s[1], 3 * y[k][2] - s[2]};
+                const std::uint64_t dk = dot64(d, d);
+                c.spread2 = dk > c.spread2 ? dk : c.spread2;
+            }
+            // ρ <= 1/4 (asin's bound), and an axis away from zero (the eye is not at the triangle).
+            return c.axis2 >= (std::uint64_t{1} << 20) && c.spread2 <= c.axis2 >> 4;
+        };
+        Cone cn, cv;
+        if (!cone(n, false, cn) || !cone(p, true, cv)) return false;
+        std::int32_t a[3] = {cn.axis[0], cn.axis[1], cn.axis[2]}, c[3] = {cv.axis[0], cv.axis[1], cv.axis[2]};
+        const std::uint32_t ra = rsqrt31(scale(a, cn.axis2)) >> 1, rc = rsqrt31(scale(c, cv.axis2)) >> 1;  // 2^60 / |a| (a scaled), likewise
+        // The unit axes' cosines: a·L and c·L with 26 fraction bits, a·c with 24.
+        const std::int32_t al = hi(dot_hi(a, term[0].l), static_cast<std::int32_t>(ra));
+        const std::int32_t lc = hi(dot_hi(term[0].l, c), static_cast<std::int32_t>(rc));
+        const std::int32_t ac = hi(hi(dot_hi(a, c), static_cast<std::int32_t>(ra)), static_cast<std::int32_t>(rc));
+        const std::int64_t rv = ((std::int64_t{al} * ac) >> 23) - lc;  // R·V at the axes, 26 fraction bits
+        const std::int64_t budget = r0 - rv - (std::int64_t{1} << 16);
+        if (budget <= 0) return false;
+        // ρ² with 26 fraction bits, rounded up: the spread scaled as scale() scaled the axis (by 2^e, e >= 1
+        // as the axis is below 2^29), times (2^60 / |a|)² through two high words (2^-24 units).
+        auto rho2 = [](std::uint64_t spread2, std::uint64_t axis2, std::uint32_t r) {
+            const int e = (62 - bit_length(axis2)) >> 1;  // as scale()
+            const std::uint32_t s_hi = static_cast<std::uint32_t>((spread2 << (2 * e)) >> 32) + 1;
+            return (std::uint64_t{hi(hi(s_hi, r), r)} + 2) << 2;
+        };
+        const std::uint64_t lhs = (44 * rho2(cn.spread2, cn.axis2, ra) + 33 * rho2(cv.spread2, cv.axis2, rc)) / 8;
+        return lhs < ((static_cast<std::uint64_t>(budget) * static_cast<std::uint64_t>(budget)) >> 26);
+    }
+    // A triangle's steps gn (normal) and gp (position, v = -p) per pixel; without the view's (|v|², n·v, L·v)
+    // where no highlight can show in it (highlight_free): its runs then have N·L only.
+    constexpr void run_steps(RunSteps& st, const std::int32_t (&gn)[3], const std::int32_t (&gp)[3], bool highlight = true) const {
         for (int k = 0; k < 3; ++k) {
             st.gn[k] = gn[k];
             st.gv[k] = static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(gp[k]));
         }
         st.nn2 = static_cast<std::uint32_t>(round_down(dot64(st.gn, st.gn), 30));
         st.a1 = round_down(dot64(st.gn, term[0].l), 30);
-        if (shininess == nullptr) return;
+        st.view = shininess != nullptr && highlight;
+        if (!st.view) return;
         st.vv2 = static_cast<std::uint32_t>(round_down(dot64(st.gv, st.gv), 30));
         st.nv2 = round_down(dot64(st.gn, st.gv), 31);
         st.lv1 = round_down(dot64(term[0].l, st.gv), 31);
@@ -335,7 +400,7 @@ struct DirectionalPhong {
         r.nn[2] = st.nn2;
         r.a[0] = round_down(dot64(n, term[0].l), 30);
         r.a[1] = st.a1;
-        if (shininess == nullptr) return;
+        if (!st.view) return;
         const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
                                    static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
         const std::uint64_t vv = dot64(v, v), vg = 2 * dot64(v, st.gv);
@@ -348,53 +413,71 @@ struct DirectionalPhong {
         r.lv[0] = round_down(dot64(term[0].l, v), 31);
         r.lv[1] = st.lv1;
     }
-    // The run's pixel i: Shaded::colour (`colour` holds it), Shaded::diffuse (no highlight: the colour
-    // is Ia·ka + Ip·kd·(N·L), with N·L in `ndl`, 27 fraction bits, at most 1; only when `lit_only` asks, for a
-    // colour ramp, else the colour is formed), or Shaded::exact (|n|² or |v|² too short here: operator()).
-    [[gnu::always_inline]] constexpr Shaded at(const Run& r, std::uint32_t i, bool lit_only, Rgb<u1_15>& colour, std::uint32_t& ndl_out) const {
-        constexpr std::uint32_t least = 1u << 22;
-        const std::uint32_t nn = r.nn[0] + i * (r.nn[1] + i * r.nn[2]);
-        if (nn < least) return Shaded::exact;
-        const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.a[0]) + i * static_cast<std::uint32_t>(r.a[1]));
-        std::uint32_t ndl = 0, x_n = 0;
-        if (a > 0) {
-            // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range; 1/|n| = rn·2^(h - 31).
-            const int h = (32 - bit_length(nn)) >> 1;
-            const std::uint32_t rn = rsqrt31(nn << (2 * h));
-            ndl = (hi(static_cast<std::uint32_t>(a), rn) << h) >> 2;  // cos(N, L), 27 fraction bits
-            if (ndl > (1u << 27)) ndl = 1u << 27;
-            if (shininess != nullptr) {
-                const std::uint32_t vv = r.vv[0] + i * (r.vv[1] + i * r.vv[2]);
-                if (vv < (least << 2)) return Shaded::exact;
-                const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.nv[0]) + i * (static_cast<std::uint32_t>(r.nv[1]) + i * static_cast<std::uint32_t>(r.nv[2])));
-                const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.lv[0]) + i * static_cast<std::uint32_t>(r.lv[1]));
-                // (N·V)|v| / 4 = nv / |n| / 4, 2^-14 units; s = R·V |v| = 2 (N·L)(N·V)|v| - L·V |v|.
-                const auto nvn = static_cast<std::int32_t>(static_cast<std::uint32_t>(hi(nv, static_cast<std::int32_t>(rn >> 1))) << h);
-                const std::int32_t sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nvn) >> 24) - lv;
-                // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
-                if (sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4)) {
-                    const int hv = (32 - bit_length(vv)) >> 1;
-                    const std::uint32_t rv_len = rsqrt31(vv << (2 * hv));  // 1/|v| = rv_len · 2^(hv - 46)
-                    const std::uint32_t rv = (hi(static_cast<std::uint32_t>(sv), rv_len) << hv) >> 2;  // R·V, 26 fraction bits
-                    constexpr std::uint32_t one = std::uint32_t{1} << 26;
-                    const std::int32_t x = static_cast<std::int32_t>(rv >= one ? one << 4 : rv << 4);  // q2_30
-                    x_n = static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
-                }
-            }
-        }
-        if (x_n == 0 && lit_only) {
-            ndl_out = ndl;
-            return Shaded::diffuse;
-        }
+    static constexpr std::uint32_t least_nn = 1u << 22;  // a run's pixel with a shorter |n|² takes operator()
+    // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and
+    // n·L (a), as at() forms it; h and rn as at() uses them: 1/|n| = rn·2^(h - 31).
+    [[gnu::always_inline]] static constexpr std::uint32_t run_ndl(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
+        if (a <= 0) return 0;
+        // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
+        h = (32 - bit_length(nn)) >> 1;
+        rn = rsqrt31(nn << (2 * h));
+        const std::uint32_t ndl = (hi(static_cast<std::uint32_t>(a), rn) << h) >> 2;  // cos(N, L), 27 fraction bits
+        return ndl > (1u << 27) ? 1u << 27 : ndl;
+    }
+    // Whether a run's lit pixel (n·L > 0) may show a highlight, from run_ndl's results and its n·v, |v|² (at
+    // least 4 least_nn) and L·v: s = R·V |v| (27 fraction bits, in sv) positive and not surely below the
+    // table's window.
+    [[gnu::always_inline]] static constexpr bool may_show(std::uint32_t below, std::uint32_t ndl, int h, std::uint32_t rn, std::int32_t nv, std::uint32_t vv,
+                                                          std::int32_t lv, std::int32_t& sv) {
+        // (N·V)|v| / 4 = nv / |n| / 4, 2^-14 units; s = R·V |v| = 2 (N·L)(N·V)|v| - L·V |v|.
+        const auto nvn = static_cast<std::int32_t>(static_cast<std::uint32_t>(hi(nv, static_cast<std::int32_t>(rn >> 1))) << h);
+        sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nvn) >> 24) - lv;
+        // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
+        return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
+    }
+    // x^n (21 fraction bits) where may_show() said the highlight may show, from its s and |v|².
+    [[gnu::always_inline]] constexpr std::uint32_t run_power(std::int32_t sv, std::uint32_t vv) const {
+        const int hv = (32 - bit_length(vv)) >> 1;
+        const std::uint32_t rv_len = rsqrt31(vv << (2 * hv));  // 1/|v| = rv_len · 2^(hv - 46)
+        const std::uint32_t rv = (hi(static_cast<std::uint32_t>(sv), rv_len) << hv) >> 2;  // R·V, 26 fraction bits
+        constexpr std::uint32_t one = std::uint32_t{1} << 26;
+        const std::int32_t x = static_cast<std::int32_t>(rv >= one ? one << 4 : rv << 4);  // q2_30
+        return static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;
+    }
+    // The colour from N·L (27 fraction bits) and x^n (21).
+    [[gnu::always_inline]] constexpr Rgb<u1_15> run_colour(std::uint32_t ndl, std::uint32_t x_n) const {
         const std::uint32_t d = (ndl + 32u) >> 6;
         const Term& t = term[0];
+        Rgb<u1_15> colour{};
 #pragma GCC unroll 3
         for (std::size_t c = 0; c < 3; ++c) {
             const std::uint64_t acc = ambient[c] + mul_wide(t.kd[c], d) + mul_wide(t.ks[c], x_n);
             const auto hw = static_cast<std::uint32_t>(acc >> 32);
             colour[c] = u1_15::from_raw(static_cast<std::uint16_t>(hw > 32768u ? 32768u : hw));
         }
-        return Shaded::colour;
+        return colour;
+    }
+    // The run's pixel i into `colour`; false (and `colour` not written) where |n|² or |v|² is too short for the
+    // run's units: operator() instead.
+    [[gnu::always_inline]] constexpr bool at(const Run& r, std::uint32_t i, Rgb<u1_15>& colour) const {
+        const std::uint32_t nn = r.nn[0] + i * (r.nn[1] + i * r.nn[2]);
+        if (nn < least_nn) return false;
+        const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.a[0]) + i * static_cast<std::uint32_t>(r.a[1]));
+        int h = 0;
+        std::uint32_t rn = 0, x_n = 0;
+        const std::uint32_t ndl = run_ndl(nn, a, h, rn);
+        if (a > 0) {
+            if (shininess != nullptr) {
+                const std::uint32_t vv = r.vv[0] + i * (r.vv[1] + i * r.vv[2]);
+                if (vv < (least_nn << 2)) return false;
+                const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.nv[0]) + i * (static_cast<std::uint32_t>(r.nv[1]) + i * static_cast<std::uint32_t>(r.nv[2])));
+                const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.lv[0]) + i * static_cast<std::uint32_t>(r.lv[1]));
+                std::int32_t sv = 0;
+                if (may_show(below, ndl, h, rn, nv, vv, lv, sv)) x_n = run_power(sv, vv);
+            }
+        }
+        colour = run_colour(ndl, x_n);
+        return true;
     }
 };
 

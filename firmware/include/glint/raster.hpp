@@ -281,12 +281,16 @@ struct AttributePlanes {
         exact(ox, oy, at_o);
     }
 
-    // The values at pixel (x, y) from at_o and the steps (see at_o).
-    [[gnu::always_inline]] constexpr void near(int x, int y, std::int32_t (&out)[n]) const {
+    // The values at pixel (x, y) from at_o and the steps (see at_o): values First to First + M - 1 (all of them by
+    // default).
+    template <std::size_t First = 0, std::size_t M = n>
+    [[gnu::always_inline]] constexpr void near(int x, int y, std::int32_t (&out)[M]) const {
+        static_assert(First + M <= n, "AttributePlanes::near: values beyond the planes");
         const auto dx = static_cast<std::uint32_t>(x - ox), dy = static_cast<std::uint32_t>(y - oy);
 #pragma GCC unroll 8
-        for (std::size_t k = 0; k < n; ++k)
-            out[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(at_o[k]) + dx * static_cast<std::uint32_t>(step[k]) + dy * static_cast<std::uint32_t>(step_y[k]));
+        for (std::size_t k = 0; k < M; ++k)
+            out[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(at_o[First + k]) + dx * static_cast<std::uint32_t>(step[First + k]) +
+                                               dy * static_cast<std::uint32_t>(step_y[First + k]));
     }
 
     // The exact values at pixel (x, y).

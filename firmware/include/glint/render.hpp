@@ -12,7 +12,9 @@
 //     AttributePlanes) and the model is detail::DirectionalPhong (illumination.hpp): under one light along
 //     runs of up to 16 pixels whose dot products are polynomials in the pixel's index (DirectionalPhong::Run),
 //     the pixels without a highlight read from the object's colour ramp of N·L where it has one
-//     (Features::phong_ramp, ramp.hpp); otherwise exact weights per pixel and illuminate().
+//     (Features::phong_ramp, ramp.hpp), and a triangle where none can show a highlight
+//     (DirectionalPhong::highlight_free) drawn without the per-pixel highlight test; otherwise exact weights
+//     per pixel and illuminate().
 //   - Back faces: by the face's plane against the eye in object space (geometry.hpp ObjectEye), three 32 x
 //     32-bit products per triangle before any of its vertices is transformed; the vertices of back faces
 //     alone are never transformed (VertexScratch::transformed).
@@ -47,6 +49,14 @@
 namespace glint {
 
 enum class Shading : std::uint8_t { flat, gouraud, phong };
+
+// Whether an object shaded `s` with material m under `lights` is drawn through a colour ramp (ramp.hpp) when
+// the features F compile it in and it is given one: Gouraud where ramp_applies(), Phong where
+// phong_ramp_applies(). The baker and the simulator give ramps to these objects.
+template <Features F = all_features, int MaxLights>
+constexpr bool ramp_serves(Shading s, const Material& m, const LightSet<MaxLights>& lights) {
+    return (F.gouraud_ramp && s == Shading::gouraud && ramp_applies(m, lights)) || (F.phong_ramp && s == Shading::phong && phong_ramp_applies(m, lights));
+}
 
 struct RenderObject {
     MeshView mesh;
@@ -214,6 +224,20 @@ struct GouraudSpans {
     }
 };
 
+// The ramp's entry e (ramp.hpp), copied to p.
+template <typename Format>
+[[gnu::always_inline]] constexpr void copy_entry(std::uint8_t* p, const std::uint8_t* ramp, std::uint32_t e) {
+    const std::uint8_t* c = ramp + static_cast<std::size_t>(e) * Format::bytes;
+#if !defined(__ARM_ARCH_6M__)
+    if (!std::is_constant_evaluated()) {
+        __builtin_memcpy(p, c, static_cast<std::size_t>(Format::bytes));  // one load and one store where the size allows
+        return;
+    }
+#endif
+    // (ARMv6-M has no unaligned access: there a two-byte memcpy would be a call.)
+    for (std::size_t i = 0; i < static_cast<std::size_t>(Format::bytes); ++i) p[i] = c[i];
+}
+
 // Gouraud's pixels through a colour ramp (ramp.hpp): the stepped intensity's entry, copied. With the depth
 // test the shading stage walks a chunk's rows itself (raster.hpp's rows hook): two accumulators, a shift and
 // a copy per pixel.
@@ -223,17 +247,7 @@ struct RampSpans {
     FrameView<Format> frame;
     int band;
     const std::uint8_t* ramp;
-    [[gnu::always_inline]] constexpr void put(std::uint8_t* p, std::uint32_t t) const {
-        const std::uint8_t* c = ramp + static_cast<std::size_t>(t >> ramp_shift<Format>) * Format::bytes;
-#if !defined(__ARM_ARCH_6M__)
-        if (!std::is_constant_evaluated()) {
-            __builtin_memcpy(p, c, static_cast<std::size_t>(Format::bytes));  // one load and one store where the size allows
-            return;
-        }
-#endif
-        // (ARMv6-M has no unaligned access: there a two-byte memcpy would be a call.)
-        for (std::size_t i = 0; i < static_cast<std::size_t>(Format::bytes); ++i) p[i] = c[i];
-    }
+    [[gnu::always_inline]] constexpr void put(std::uint8_t* p, std::uint32_t t) const { copy_entry<Format>(p, ramp, t >> ramp_shift<Format>); }
     constexpr void operator()(const BasicFragment<1>& fr) const { put(frame.at(fr.x, fr.y - band), fr.value[0]); }
     constexpr bool rows(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
                         const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride) const {
@@ -277,11 +291,12 @@ struct RampSpans {
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
 // the model by DirectionalPhong. Under one light (`steps` given) in runs of `anchor` pixels instead, each
 // run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
-// DirectionalPhong::at (one inverse root; without a highlight an entry of `ramp`, if given). The rasterizer
-// hands over whole spans (span()); the walk and the model are functions of their own (the model needs every
-// register, the walk keeps its values and the depth in its own): in the QEMU benchmark (tests/mcu,
-// bench_phong on Cortex-M3) fewer instructions than a fragment callback, than the model inlined into the
-// walk, or than the depth test of a whole run first and its pixels then shaded in one call.
+// DirectionalPhong::at (one inverse root); with a ramp, a pixel without a highlight is its entry of N·L
+// (ramp_runs, which steps the polynomials and tests for the highlight itself, except in a triangle where none
+// can show: then `steps` has no view). The rasterizer hands over whole spans (span());
+// the model's colour is a function of its own (it needs every register, the walk keeps its values and the
+// depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
+// fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.
 template <typename Format, bool Depth, int MaxLights>
 struct PhongSpans {
     using Planes = AttributePlanes<6>;
@@ -298,6 +313,11 @@ struct PhongSpans {
                                           [[maybe_unused]] const std::uint32_t (&start)[M], [[maybe_unused]] const std::uint32_t (&step)[M]) const {
         std::uint8_t* p = frame.at(c0, row - band);
         [[maybe_unused]] std::uint32_t zacc = Depth ? start[0] : 0;
+        if (steps != nullptr && ramp != nullptr) {
+            if (!steps->view) ramp_runs<Test, false>(p, z, zacc, Depth ? step[0] : 0, row, c0, c1);
+            else ramp_runs<Test, true>(p, z, zacc, Depth ? step[0] : 0, row, c0, c1);
+            return true;
+        }
         if (steps != nullptr) {  // runs of pixels, the model's dot products as polynomials (DirectionalPhong::Run)
             for (int c = c0; c < c1;) {
                 const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
@@ -341,35 +361,85 @@ struct PhongSpans {
         }
         return true;
     }
+    // Runs of pixels with a ramp: each pixel's N·L, the run's polynomials stepped by differences here (the
+    // same values as at()'s, modulo 2^32); a pixel without a highlight takes its ramp entry, one that may
+    // show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show) the model's colour,
+    // one whose vectors are too short for the run's units pixel_run's (without Spec only for a short |n|²,
+    // where at() reads nothing of the view: the model then gives the same colour as the ramp would,
+    // highlight_free having passed the triangle).
+    template <bool Test, bool Spec>
+    [[gnu::always_inline]] void ramp_runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
+                                          [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
+        const std::uint8_t* const entries = ramp;
+        [[maybe_unused]] const std::uint32_t below = model.below;
+        for (int c = c0; c < c1;) {
+            const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
+            typename Model::Run run;
+            start_run(run, c, row);
+            std::uint32_t nn = run.nn[0], dn = run.nn[1] + run.nn[2], a = static_cast<std::uint32_t>(run.a[0]);
+            const std::uint32_t ddn = 2 * run.nn[2], da = static_cast<std::uint32_t>(run.a[1]);
+            [[maybe_unused]] std::uint32_t vv = 0, dv = 0, ddv = 0, nv = 0, dnv = 0, ddnv = 0, lv = 0, dlv = 0;
+            if constexpr (Spec) {
+                vv = run.vv[0], dv = run.vv[1] + run.vv[2], ddv = 2 * run.vv[2];
+                nv = static_cast<std::uint32_t>(run.nv[0]), dnv = static_cast<std::uint32_t>(run.nv[1] + run.nv[2]), ddnv = 2 * static_cast<std::uint32_t>(run.nv[2]);
+                lv = static_cast<std::uint32_t>(run.lv[0]), dlv = static_cast<std::uint32_t>(run.lv[1]);
+            }
+            for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(len); ++i, p += Format::bytes) {
+                [&]() __attribute__((always_inline)) {
+                    if constexpr (Test) {
+                        const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
+                        zacc += dz;
+                        const bool behind = z16 >= *z;
+                        if (!behind) *z = z16;
+                        ++z;
+                        if (behind) return;
+                    }
+                    if (nn < Model::least_nn) return pixel_run(p, run, i, c, row);
+                    int h = 0;
+                    std::uint32_t rn = 0;
+                    const std::uint32_t ndl = Model::run_ndl(nn, static_cast<std::int32_t>(a), h, rn);
+                    if constexpr (Spec) {
+                        if (static_cast<std::int32_t>(a) > 0) {
+                            if (vv < (Model::least_nn << 2)) return pixel_run(p, run, i, c, row);
+                            std::int32_t sv = 0;
+                            if (Model::may_show(below, ndl, h, rn, static_cast<std::int32_t>(nv), vv, static_cast<std::int32_t>(lv), sv)) {
+                                const std::uint32_t x_n = power(sv, vv);
+                                if (x_n != 0) return highlight(p, ndl, x_n);
+                            }
+                        }
+                    }
+                    copy_entry<Format>(p, entries, stepped(ndl) >> ramp_shift<Format>);
+                }();
+                nn += dn, dn += ddn, a += da;
+                if constexpr (Spec) vv += dv, dv += ddv, nv += dnv, dnv += ddnv, lv += dlv;
+            }
+            c += len;
+        }
+    }
+    // (Functions of their own: the run's walk keeps its registers.)
+    [[gnu::noinline]] constexpr std::uint32_t power(std::int32_t sv, std::uint32_t vv) const { return model.run_power(sv, vv); }
+    [[gnu::noinline]] constexpr void highlight(std::uint8_t* p, std::uint32_t ndl, std::uint32_t x_n) const { Format::store(p, model.run_colour(ndl, x_n)); }
     // A function of its own: the model needs every register, the span's walk keeps its own.
     [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
         Format::store(p, model(n, q));
     }
+    // N·L (27 fraction bits) as the stepped u1_15 value (with half a unit) whose ramp entry is read.
+    static constexpr std::uint32_t stepped(std::uint32_t ndl) { return (ndl << 2) + (1u << (step_bits - 1)); }
     [[gnu::noinline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
-        std::int32_t v[6];
-        planes.near(c, row, v);
-        const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
+        std::int32_t n[3], q[3] = {};
+        planes.template near<0>(c, row, n);
+        if (steps->view) planes.template near<3>(c, row, q);  // (the position only for the view's polynomials)
         model.start_run(run, *steps, n, q);
     }
-    // Pixel i of the run from column c: without a highlight, the ramp's entry where there is a ramp.
+    // Pixel i of the run from column c by the model (DirectionalPhong::at, or operator() where the run's units
+    // are too coarse for it).
     [[gnu::noinline]] constexpr void pixel_run(std::uint8_t* p, const typename Model::Run& run, std::uint32_t i, int c, int row) const {
         Rgb<u1_15> colour;
-        std::uint32_t ndl = 0;
-        switch (model.at(run, i, ramp != nullptr, colour, ndl)) {
-            case Model::Shaded::diffuse: {
-                // The ramp's entry for t = N·L as a stepped u1_15 value (with half a unit) would be read.
-                const std::uint8_t* e = ramp + static_cast<std::size_t>(((ndl << 2) + (1u << (step_bits - 1))) >> ramp_shift<Format>) * Format::bytes;
-                for (std::size_t k = 0; k < static_cast<std::size_t>(Format::bytes); ++k) p[k] = e[k];
-                return;
-            }
-            case Model::Shaded::exact: {
-                std::int32_t v[6];
-                planes.exact(c + static_cast<int>(i), row, v);
-                const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
-                colour = model(n, q);
-                break;
-            }
-            case Model::Shaded::colour: break;
+        if (!model.at(run, i, colour)) {
+            std::int32_t v[6];
+            planes.exact(c + static_cast<int>(i), row, v);
+            const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
+            colour = model(n, q);
         }
         Format::store(p, colour);
     }
@@ -753,23 +823,31 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         const int sp_bits = 30 - detail::bit_length(static_cast<std::uint32_t>(p_max));  // >= -1
                         const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
                         const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift});
-                        detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
                         // One light: runs of pixels (DirectionalPhong::Run), where the corners' normals are below
-                        // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex).
-                        typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
+                        // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex); with a ramp and
+                        // no highlight anywhere in the triangle, by the model without its specular term.
+                        bool runs = false, free = false;
                         if (model.count == 1) {
                             std::uint64_t n_max = 0;
+                            std::int32_t n[3][3], q[3][3];
                             for (int k = 0; k < 3; ++k) {
-                                const std::int32_t n[3] = {values[0][k], values[1][k], values[2][k]};
-                                const std::uint64_t nk = model.dot64(n, n);
+                                for (int a = 0; a < 3; ++a) {
+                                    n[k][a] = values[a][k];
+                                    q[k][a] = values[3 + a][k];
+                                }
+                                const std::uint64_t nk = model.dot64(n[k], n[k]);
                                 n_max = nk > n_max ? nk : n_max;
                             }
-                            if (n_max < (std::uint64_t{1} << 61)) {
-                                const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
-                                model.run_steps(steps, gn, gq);
-                                shade.steps = &steps;
-                                if (phong_ramp) shade.ramp = obj.ramp;
-                            }
+                            runs = n_max < (std::uint64_t{1} << 61);
+                            free = runs && phong_ramp && model.highlight_free(n, q);
+                        }
+                        detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
+                        typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
+                        if (runs) {
+                            const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
+                            model.run_steps(steps, gn, gq, !free);
+                            shade.steps = &steps;
+                            if (phong_ramp) shade.ramp = obj.ramp;
                         }
                         // The box is measured already (and narrow, with an area): the 32-bit walk directly.
                         detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, box, nullptr, window, depth, shade);
