@@ -153,6 +153,40 @@ TEST(Illumination, DirectionalPhongDependsOnlyOnDirections) {
     EXPECT_GT(lit, 20000);  // the cases are lit, not just ambient
 }
 
+namespace {
+
+// A random direction (uniform: rejection from the cube, away from the centre).
+void random_unit(std::mt19937& rng, double (&u)[3]) {
+    std::uniform_real_distribution<double> uni(-1, 1);
+    double r;
+    do {
+        for (double& c : u) c = uni(rng);
+        r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    } while (r < 0.2 || r > 1);
+    for (double& c : u) c /= r;
+}
+
+// The runs' tests' scene: one directional light toward l, a coloured material with the shininess table t.
+struct OneLight {
+    LightSet<1> lights{};
+    Material material{};
+};
+OneLight one_light(const double (&l)[3], const PowerTable<>& t) {
+    OneLight o;
+    o.lights.count = 1;
+    o.lights.ambient = {u5_11::from_raw(300), u5_11::from_raw(200), u5_11::from_raw(100)};
+    auto q = [](double x) { return q2_30::from_raw(static_cast<std::int32_t>(std::lround(x * (1 << 30)))); };
+    o.lights.light[0].direction = {q(l[0]), q(l[1]), q(l[2])};
+    o.lights.light[0].intensity = {u5_11::from_raw(2048), u5_11::from_raw(1800), u5_11::from_raw(2500)};
+    o.material.ka = {u1_15::from_raw(6000), u1_15::from_raw(5000), u1_15::from_raw(3000)};
+    o.material.kd = {u1_15::from_raw(26000), u1_15::from_raw(16000), u1_15::from_raw(8000)};
+    o.material.ks = {u1_15::from_raw(16000), u1_15::from_raw(16000), u1_15::from_raw(16000)};
+    o.material.shininess = &t;
+    return o;
+}
+
+}  // namespace
+
 // One light: DirectionalPhong's runs (the dot products as polynomials in the pixel's index, exact at the
 // run's first pixel) against the model at each pixel from that pixel's vectors, over runs of 16 pixels whose
 // normals turn by up to 60 degrees and shorten to half (as between a triangle's corners), at positions read
@@ -163,32 +197,16 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     std::mt19937 rng(23);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
-    auto unit = [&](double (&u)[3]) {
-        double r;
-        do {
-            for (double& c : u) c = uni(-1, 1);
-            r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-        } while (r < 0.2 || r > 1);
-        for (double& c : u) c /= r;
-    };
+    auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
     int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0;
     const int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
     double worst_ndl = 0;
     for (int t = 0; t < 40000; ++t) {
-        LightSet<1> ls{};
-        ls.count = 1;
-        ls.ambient = {u5_11::from_raw(300), u5_11::from_raw(200), u5_11::from_raw(100)};
         double l[3];
         unit(l);
-        ls.light[0].direction = {q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[0] * (1 << 30)))), q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[1] * (1 << 30)))),
-                                 q2_30::from_raw(static_cast<std::int32_t>(std::lround(l[2] * (1 << 30))))};
-        ls.light[0].intensity = {u5_11::from_raw(2048), u5_11::from_raw(1800), u5_11::from_raw(2500)};
-        Material m{};
-        m.ka = {u1_15::from_raw(6000), u1_15::from_raw(5000), u1_15::from_raw(3000)};
-        m.kd = {u1_15::from_raw(26000), u1_15::from_raw(16000), u1_15::from_raw(8000)};
-        m.ks = {u1_15::from_raw(16000), u1_15::from_raw(16000), u1_15::from_raw(16000)};
-        m.shininess = &tables[t % 3];
-        const detail::DirectionalPhong<1> model(m, ls, true);
+        const OneLight scene = one_light(l, tables[t % 3]);
+        const Material& m = scene.material;
+        const detail::DirectionalPhong<1> model(m, scene.lights, true);
         // The run's ends: normals near the half-way vector half the time (highlights), positions anywhere.
         double n0[3], n1[3], p0[3], p1[3];
         unit(n0);
@@ -213,7 +231,7 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
         }
         typename detail::DirectionalPhong<1>::RunSteps st;
         model.run_steps(st, gn, gp);
-        typename detail::DirectionalPhong<1>::Run run;
+        typename detail::DirectionalPhong<1>::Run run{};
         model.start_run(run, st, n, p);
         for (std::uint32_t i = 0; i < 16; ++i) {
             std::int32_t ni[3], pi[3];
@@ -270,32 +288,15 @@ TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
         const double r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
         for (double& c : u) c *= len / r;
     };
-    auto unit = [&](double (&u)[3]) {
-        double r;
-        do {
-            for (double& c : u) c = uni(-1, 1);
-            r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-        } while (r < 0.2 || r > 1);
-        normalise(u, 1);
-    };
+    auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
     int passed[3] = {}, tried[3] = {}, rejected_with_highlight = 0, samples = 0;
     double closest = -2;  // the largest R·V - r0 seen in a passed triangle
     for (int t = 0; t < 30000; ++t) {
-        LightSet<1> ls{};
-        ls.count = 1;
-        ls.ambient = {u5_11::from_raw(300), u5_11::from_raw(200), u5_11::from_raw(100)};
         double l[3];
         unit(l);
-        auto q = [](double x) { return q2_30::from_raw(static_cast<std::int32_t>(std::lround(x * (1 << 30)))); };
-        ls.light[0].direction = {q(l[0]), q(l[1]), q(l[2])};
-        ls.light[0].intensity = {u5_11::from_raw(2048), u5_11::from_raw(1800), u5_11::from_raw(2500)};
-        Material m{};
-        m.ka = {u1_15::from_raw(6000), u1_15::from_raw(5000), u1_15::from_raw(3000)};
-        m.kd = {u1_15::from_raw(26000), u1_15::from_raw(16000), u1_15::from_raw(8000)};
-        m.ks = {u1_15::from_raw(16000), u1_15::from_raw(16000), u1_15::from_raw(16000)};
         const PowerTable<>& table = tables[t % 3];
-        m.shininess = &table;
-        const detail::DirectionalPhong<1> model(m, ls, true), diffuse(m, ls, false);
+        const OneLight scene = one_light(l, table);
+        const detail::DirectionalPhong<1> model(scene.material, scene.lights, true), diffuse(scene.material, scene.lights, false);
         const double r0 = (std::ldexp(1.0, 30) - std::ldexp(double(table.tk_end), table.shift)) / std::ldexp(1.0, 30);
         // The triangle: its centre point and its normals' direction (near the half vector half the time).
         double pc[3], nc[3];

@@ -309,6 +309,7 @@ struct DirectionalPhong {
         std::int32_t nv[3];   // n·v, 2^-14 of v's unit (2^15 raw: |v|² = vv in the unit squared)
         std::uint32_t vv[3];
         std::int32_t lv[2];  // L·v, as n·v
+        bool view;           // vv, nv and lv are formed (RunSteps::view)
     };
     // round(x / 2^s) modulo 2^32 for x modulo 2^64 (a dot64 sum), 0 < s <= 32: the bits s to s + 31 of
     // x + 2^(s-1), whatever x's sign.
@@ -400,6 +401,7 @@ struct DirectionalPhong {
         r.nn[2] = st.nn2;
         r.a[0] = round_down(dot64(n, term[0].l), 30);
         r.a[1] = st.a1;
+        r.view = st.view;
         if (!st.view) return;
         const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
                                    static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
@@ -467,7 +469,7 @@ struct DirectionalPhong {
         std::uint32_t rn = 0, x_n = 0;
         const std::uint32_t ndl = run_ndl(nn, a, h, rn);
         if (a > 0) {
-            if (shininess != nullptr) {
+            if (r.view) {
                 const std::uint32_t vv = r.vv[0] + i * (r.vv[1] + i * r.vv[2]);
                 if (vv < (least_nn << 2)) return false;
                 const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.nv[0]) + i * (static_cast<std::uint32_t>(r.nv[1]) + i * static_cast<std::uint32_t>(r.nv[2])));
