@@ -139,6 +139,17 @@ TEST(Features, GouraudRampAgreesWithTheChannelWalk) {
                                "the ramp drew the same pixels as the channel walk everywhere: is it still taken?");
 }
 
+// Phong's pixels without a highlight read from the ramp of N·L (Features::phong_ramp) against the model's
+// colour at each pixel (the feature off: the runs without a ramp, highlight_free's triangles included):
+// within one RGB565 level everywhere, and not the same image.
+TEST(Features, PhongRampAgreesWithTheModelsColour) {
+    constexpr Features colours{.phong_ramp = false};
+    expect_close_but_different({"standard_specular.toml", "coarse_highlight.toml", "lambert_diffuse.toml"},
+                               [](const char* f) { return draw<all_features>(f, sim::Shading::phong); },
+                               [](const char* f) { return draw<colours>(f, sim::Shading::phong); },
+                               "the ramp drew the same pixels as the model everywhere: is it still read?");
+}
+
 namespace {
 // Keeps a ramp entry's colour itself.
 struct Unit15 {

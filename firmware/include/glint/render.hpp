@@ -291,9 +291,9 @@ struct RampSpans {
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
 // the model by DirectionalPhong. Under one light (`steps` given) in runs of `anchor` pixels instead, each
 // run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
-// DirectionalPhong::at (one inverse root); with a ramp, a pixel without a highlight is its entry of N·L
-// (ramp_runs, which steps the polynomials and tests for the highlight itself, except in a triangle where none
-// can show: then `steps` has no view). The rasterizer hands over whole spans (span());
+// DirectionalPhong::at (one inverse root); a pixel without a highlight is its entry of N·L in `ramp`, if
+// given (runs(), which steps the polynomials and tests for the highlight itself, except in a triangle where
+// none can show: then `steps` has no view). The rasterizer hands over whole spans (span());
 // the model's colour is a function of its own (it needs every register, the walk keeps its values and the
 // depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
 // fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.
@@ -313,28 +313,14 @@ struct PhongSpans {
                                           [[maybe_unused]] const std::uint32_t (&start)[M], [[maybe_unused]] const std::uint32_t (&step)[M]) const {
         std::uint8_t* p = frame.at(c0, row - band);
         [[maybe_unused]] std::uint32_t zacc = Depth ? start[0] : 0;
-        if (steps != nullptr && ramp != nullptr) {
-            if (!steps->view) ramp_runs<Test, false>(p, z, zacc, Depth ? step[0] : 0, row, c0, c1);
-            else ramp_runs<Test, true>(p, z, zacc, Depth ? step[0] : 0, row, c0, c1);
-            return true;
-        }
         if (steps != nullptr) {  // runs of pixels, the model's dot products as polynomials (DirectionalPhong::Run)
-            for (int c = c0; c < c1;) {
-                const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
-                typename Model::Run run;
-                start_run(run, c, row);
-                for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(len); ++i, p += Format::bytes) {
-                    bool draw = true;
-                    if constexpr (Test) {
-                        const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
-                        zacc += step[0];
-                        draw = z16 < *z;
-                        if (draw) *z = z16;
-                        ++z;
-                    }
-                    if (draw) pixel_run(p, run, i, c, row);
-                }
-                c += len;
+            const std::uint32_t dz = Depth ? step[0] : 0;
+            if (ramp == nullptr) {
+                runs_without_ramp<Test>(p, z, zacc, dz, row, c0, c1);
+            } else if (steps->view) {
+                runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
+            } else {
+                runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
             }
             return true;
         }
@@ -361,14 +347,14 @@ struct PhongSpans {
         }
         return true;
     }
-    // Runs of pixels with a ramp: each pixel's N·L, the run's polynomials stepped by differences here (the
-    // same values as at()'s, modulo 2^32); a pixel without a highlight takes its ramp entry, one that may
-    // show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show) the model's colour,
-    // one whose vectors are too short for the run's units pixel_run's (without Spec only for a short |n|²,
-    // where at() reads nothing of the view: the model then gives the same colour as the ramp would,
+    // Runs of pixels: each pixel's N·L, the run's polynomials stepped by differences here (the same values as
+    // at()'s, modulo 2^32); a pixel without a highlight takes its ramp entry (Ramp) or the diffuse colour,
+    // one that may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show) the
+    // model's colour, one whose vectors are too short for the run's units pixel_run's (without Spec only for
+    // a short |n|², where at() reads nothing of the view: the model then gives the diffuse colour,
     // highlight_free having passed the triangle).
-    template <bool Test, bool Spec>
-    [[gnu::always_inline]] void ramp_runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
+    template <bool Test, bool Spec, bool Ramp>
+    [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
         const std::uint8_t* const entries = ramp;
         [[maybe_unused]] const std::uint32_t below = model.below;
@@ -408,7 +394,8 @@ struct PhongSpans {
                             }
                         }
                     }
-                    copy_entry<Format>(p, entries, stepped(ndl) >> ramp_shift<Format>);
+                    if constexpr (Ramp) copy_entry<Format>(p, entries, stepped(ndl) >> ramp_shift<Format>);
+                    else diffuse(p, ndl);
                 }();
                 nn += dn, dn += ddn, a += da;
                 if constexpr (Spec) vv += dv, dv += ddv, nv += dnv, dnv += ddnv, lv += dlv;
@@ -416,9 +403,16 @@ struct PhongSpans {
             c += len;
         }
     }
+    // (A function of its own: the ramp's walks, the common case, keep span()'s registers.)
+    template <bool Test>
+    [[gnu::noinline]] void runs_without_ramp(std::uint8_t* p, std::uint16_t* z, std::uint32_t zacc, std::uint32_t dz, int row, int c0, int c1) const {
+        if (steps->view) runs<Test, true, false>(p, z, zacc, dz, row, c0, c1);
+        else runs<Test, false, false>(p, z, zacc, dz, row, c0, c1);
+    }
     // (Functions of their own: the run's walk keeps its registers.)
     [[gnu::noinline]] constexpr std::uint32_t power(std::int32_t sv, std::uint32_t vv) const { return model.run_power(sv, vv); }
     [[gnu::noinline]] constexpr void highlight(std::uint8_t* p, std::uint32_t ndl, std::uint32_t x_n) const { Format::store(p, model.run_colour(ndl, x_n)); }
+    [[gnu::noinline]] constexpr void diffuse(std::uint8_t* p, std::uint32_t ndl) const { Format::store(p, model.run_colour(ndl, 0)); }
     // A function of its own: the model needs every register, the span's walk keeps its own.
     [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
         Format::store(p, model(n, q));
@@ -839,7 +833,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                                 n_max = nk > n_max ? nk : n_max;
                             }
                             runs = n_max < (std::uint64_t{1} << 61);
-                            free = runs && phong_ramp && model.highlight_free(n, q);
+                            free = runs && model.highlight_free(n, q);
                         }
                         detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
                         typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
