@@ -253,8 +253,8 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                 ASSERT_LE(d, bound[t % 3]) << "run " << t << ", pixel " << i << ", channel " << c;
             }
             // N·L as the ramp reads it (run_ndl), from the run's |n|² and n·L at i.
-            const std::uint32_t nn_i = run.nn[0] + i * (run.nn[1] + i * run.nn[2]);
-            const auto a_i = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a[0]) + i * static_cast<std::uint32_t>(run.a[1]));
+            const std::uint32_t nn_i = run.nn[0] + i * (run.nn[1] + i * st.nn2);
+            const auto a_i = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a) + i * static_cast<std::uint32_t>(st.a1));
             if (a_i > 0) {
                 ++diffuse;
                 int h = 0;

@@ -303,13 +303,14 @@ struct DirectionalPhong {
         std::int32_t a1 = 0, nv2 = 0, lv1 = 0;
         bool view = false;  // the view's coefficients formed (specular, and a highlight can show)
     };
+    // A run's coefficients of 1 and i (those of i², and of i in the linear ones, are its triangle's: st).
     struct Run {
-        std::uint32_t nn[3];  // |n|², 2^-30 units
-        std::int32_t a[2];    // n·L, 2^-30
-        std::int32_t nv[3];   // n·v, 2^-14 of v's unit (2^15 raw: |v|² = vv in the unit squared)
-        std::uint32_t vv[3];
-        std::int32_t lv[2];  // L·v, as n·v
-        bool view;           // vv, nv and lv are formed (RunSteps::view)
+        const RunSteps* st;
+        std::uint32_t nn[2];  // |n|², 2^-30 units
+        std::int32_t a;       // n·L, 2^-30
+        std::int32_t nv[2];   // n·v, 2^-14 of v's unit (2^15 raw: |v|² = vv in the unit squared); with st->view only
+        std::uint32_t vv[2];
+        std::int32_t lv;  // L·v, as n·v
     };
     // round(x / 2^s) modulo 2^32 for x modulo 2^64 (a dot64 sum), 0 < s <= 32: the bits s to s + 31 of
     // x + 2^(s-1), whatever x's sign.
@@ -396,24 +397,19 @@ struct DirectionalPhong {
         st.lv1 = round_down(dot64(term[0].l, st.gv), 31);
     }
     constexpr void start_run(Run& r, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
+        r.st = &st;
         r.nn[0] = static_cast<std::uint32_t>(round_down(dot64(n, n), 30));
         r.nn[1] = static_cast<std::uint32_t>(round_down(2 * dot64(n, st.gn), 30));
-        r.nn[2] = st.nn2;
-        r.a[0] = round_down(dot64(n, term[0].l), 30);
-        r.a[1] = st.a1;
-        r.view = st.view;
+        r.a = round_down(dot64(n, term[0].l), 30);
         if (!st.view) return;
         const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
                                    static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
         const std::uint64_t vv = dot64(v, v), vg = 2 * dot64(v, st.gv);
         r.vv[0] = static_cast<std::uint32_t>(round_down(vv, 30));
         r.vv[1] = static_cast<std::uint32_t>(round_down(vg, 30));
-        r.vv[2] = st.vv2;
         r.nv[0] = round_down(dot64(n, v), 31);
         r.nv[1] = round_down(dot64(n, st.gv) + dot64(st.gn, v), 31);
-        r.nv[2] = st.nv2;
-        r.lv[0] = round_down(dot64(term[0].l, v), 31);
-        r.lv[1] = st.lv1;
+        r.lv = round_down(dot64(term[0].l, v), 31);
     }
     static constexpr std::uint32_t least_nn = 1u << 22;  // a run's pixel with a shorter |n|² takes operator()
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and
@@ -462,18 +458,19 @@ struct DirectionalPhong {
     // The run's pixel i into `colour`; false (and `colour` not written) where |n|² or |v|² is too short for the
     // run's units: operator() instead.
     [[gnu::always_inline]] constexpr bool at(const Run& r, std::uint32_t i, Rgb<u1_15>& colour) const {
-        const std::uint32_t nn = r.nn[0] + i * (r.nn[1] + i * r.nn[2]);
+        const RunSteps& st = *r.st;
+        const std::uint32_t nn = r.nn[0] + i * (r.nn[1] + i * st.nn2);
         if (nn < least_nn) return false;
-        const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.a[0]) + i * static_cast<std::uint32_t>(r.a[1]));
+        const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.a) + i * static_cast<std::uint32_t>(st.a1));
         int h = 0;
         std::uint32_t rn = 0, x_n = 0;
         const std::uint32_t ndl = run_ndl(nn, a, h, rn);
         if (a > 0) {
-            if (r.view) {
-                const std::uint32_t vv = r.vv[0] + i * (r.vv[1] + i * r.vv[2]);
+            if (st.view) {
+                const std::uint32_t vv = r.vv[0] + i * (r.vv[1] + i * st.vv2);
                 if (vv < (least_nn << 2)) return false;
-                const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.nv[0]) + i * (static_cast<std::uint32_t>(r.nv[1]) + i * static_cast<std::uint32_t>(r.nv[2])));
-                const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.lv[0]) + i * static_cast<std::uint32_t>(r.lv[1]));
+                const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.nv[0]) + i * (static_cast<std::uint32_t>(r.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
+                const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(r.lv) + i * static_cast<std::uint32_t>(st.lv1));
                 std::int32_t sv = 0;
                 if (may_show(below, ndl, h, rn, nv, vv, lv, sv)) x_n = run_power(sv, vv);
             }

@@ -358,17 +358,20 @@ struct PhongSpans {
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
         const std::uint8_t* const entries = ramp;
         [[maybe_unused]] const std::uint32_t below = model.below;
+        // The second differences and the linear steps: the triangle's.
+        const typename Model::RunSteps& st = *steps;
+        const std::uint32_t ddn = 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
+        [[maybe_unused]] const std::uint32_t ddv = 2 * st.vv2, ddnv = 2 * static_cast<std::uint32_t>(st.nv2), dlv = static_cast<std::uint32_t>(st.lv1);
         for (int c = c0; c < c1;) {
             const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
             typename Model::Run run;
             start_run(run, c, row);
-            std::uint32_t nn = run.nn[0], dn = run.nn[1] + run.nn[2], a = static_cast<std::uint32_t>(run.a[0]);
-            const std::uint32_t ddn = 2 * run.nn[2], da = static_cast<std::uint32_t>(run.a[1]);
-            [[maybe_unused]] std::uint32_t vv = 0, dv = 0, ddv = 0, nv = 0, dnv = 0, ddnv = 0, lv = 0, dlv = 0;
+            std::uint32_t nn = run.nn[0], dn = run.nn[1] + st.nn2, a = static_cast<std::uint32_t>(run.a);
+            [[maybe_unused]] std::uint32_t vv = 0, dv = 0, nv = 0, dnv = 0, lv = 0;
             if constexpr (Spec) {
-                vv = run.vv[0], dv = run.vv[1] + run.vv[2], ddv = 2 * run.vv[2];
-                nv = static_cast<std::uint32_t>(run.nv[0]), dnv = static_cast<std::uint32_t>(run.nv[1] + run.nv[2]), ddnv = 2 * static_cast<std::uint32_t>(run.nv[2]);
-                lv = static_cast<std::uint32_t>(run.lv[0]), dlv = static_cast<std::uint32_t>(run.lv[1]);
+                vv = run.vv[0], dv = run.vv[1] + st.vv2;
+                nv = static_cast<std::uint32_t>(run.nv[0]), dnv = static_cast<std::uint32_t>(run.nv[1]) + static_cast<std::uint32_t>(st.nv2);
+                lv = static_cast<std::uint32_t>(run.lv);
             }
             for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(len); ++i, p += Format::bytes) {
                 [&]() __attribute__((always_inline)) {
