@@ -181,6 +181,15 @@ struct DirectionalPhong {
         }
     }
 
+    // Hides what the compiler knows of x's range, at no cost: GCC 12 forms a signed 32 x 32-bit product
+    // whose one operand it knows non-negative as UMULL plus a correction for the other's sign (three
+    // instructions on Cortex-M3 where SMULL is one). Not on ARMv6-M, whose products from 16-bit halves
+    // (mul_wide) gain from knowing the sign.
+    [[gnu::always_inline]] static constexpr void opaque([[maybe_unused]] std::int32_t& x) {
+#if defined(__arm__) && !defined(__ARM_ARCH_6M__)
+        if (!std::is_constant_evaluated()) asm("" : "+r"(x));
+#endif
+    }
     // The high word of a 32 x 32-bit product.
     template <typename A, typename B>
     [[gnu::always_inline]] static constexpr auto hi(A a, B b) {
@@ -428,8 +437,11 @@ struct DirectionalPhong {
     [[gnu::always_inline]] static constexpr bool may_show(std::uint32_t below, std::uint32_t ndl, int h, std::uint32_t rn, std::int32_t nv, std::uint32_t vv,
                                                           std::int32_t lv, std::int32_t& sv) {
         // (N·V)|v| / 4 = nv / |n| / 4, 2^-14 units; s = R·V |v| = 2 (N·L)(N·V)|v| - L·V |v|.
-        const auto nvn = static_cast<std::int32_t>(static_cast<std::uint32_t>(hi(nv, static_cast<std::int32_t>(rn >> 1))) << h);
-        sv = static_cast<std::int32_t>(mul_wide(static_cast<std::int32_t>(ndl), nvn) >> 24) - lv;
+        auto r = static_cast<std::int32_t>(rn >> 1), d = static_cast<std::int32_t>(ndl);
+        opaque(r);
+        opaque(d);
+        const auto nvn = static_cast<std::int32_t>(static_cast<std::uint32_t>(hi(nv, r)) << h);
+        sv = static_cast<std::int32_t>(mul_wide(d, nvn) >> 24) - lv;
         // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
         return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
     }
