@@ -252,13 +252,15 @@ struct AttributePlanes {
     std::int32_t at_o[n] = {}, step_y[n] = {};
     int ox = 0, oy = 0;
 
-    // values[k][0..2] at the vertices; shifts[k] in [0, frac + 1] (frac + 1: read halved).
-    constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n]) {
+    // values[k][0..2] at the vertices; shifts[k] in [0, frac + 1] (frac + 1: read halved). Only the first
+    // `count` planes are formed: the others read 0.
+    constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
+                              std::size_t count = n) {
         const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
         const Reciprocal inv(static_cast<std::uint64_t>(box.area_signed * sign));
         const std::int64_t dx10 = std::int64_t{v[1].x} - v[0].x, dy10 = std::int64_t{v[1].y} - v[0].y;
         const std::int64_t dx20 = std::int64_t{v[2].x} - v[0].x, dy20 = std::int64_t{v[2].y} - v[0].y;
-        for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t k = 0; k < count; ++k) {
             const std::int64_t d1 = std::int64_t{values[k][1]} - values[k][0], d2 = std::int64_t{values[k][2]} - values[k][0];
             // Per sub-pixel: the weights' gradients (twice the sub-triangle areas over twice the triangle's).
             const std::int64_t sx = inv.scale(sign * (d1 * dy20 - d2 * dy10), frac), sy = inv.scale(sign * (d2 * dx10 - d1 * dx20), frac);
@@ -430,9 +432,13 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     const std::int32_t fx = 8 - (r[0].x & 15), fy = 8 - (r[0].y & 15);
     // Filled by the loop below for k < N, the only ones read (not zeroed first: on ARMv6-M each array would
     // cost a call to memset per triangle).
-    std::int32_t d1[M], d2[M];
-    std::uint32_t base[M], sx[M], sy[M];
+    std::uint32_t sx[M], sy[M];
     std::uint32_t at_v[M];  // narrow: the values at vertex 0's pixel
+    struct Differences {    // the wide walk's: each plane's differences d1, d2 and its value at vertex 0, a0
+        std::int32_t d1[M], d2[M];
+        std::uint32_t base[M];
+    };
+    [[maybe_unused]] std::conditional_t<narrow, char, Differences> wide;
 #pragma GCC unroll 8
     for (std::size_t k = 0; k < N; ++k) {
         const std::int32_t a0 = k < D ? v[0].z : values[k - D][0];
@@ -455,12 +461,12 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
                       static_cast<std::uint32_t>(fy) * static_cast<std::uint32_t>(static_cast<std::uint64_t>(gy >> 4)) +
                       static_cast<std::uint32_t>(part >> 4);
         } else {
-            d1[k] = e1;
-            d2[k] = e2;
-            base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
+            wide.d1[k] = e1;
+            wide.d2[k] = e2;
+            wide.base[k] = (static_cast<std::uint32_t>(a0) << step_bits) + step_round;
             // |n_dx|, |n_dy| < 2^25: 32-bit operands.
             auto grad = [&](std::int64_t n1_d, std::int64_t n2_d) {
-                return inv_area.scale(mul_wide(d1[k], static_cast<std::int32_t>(n1_d)) + mul_wide(d2[k], static_cast<std::int32_t>(n2_d)), step_bits);
+                return inv_area.scale(mul_wide(e1, static_cast<std::int32_t>(n1_d)) + mul_wide(e2, static_cast<std::int32_t>(n2_d)), step_bits);
             };
             gx = grad(n1_dx, n2_dx);
             gy = grad(n1_dy, n2_dy);
@@ -469,11 +475,11 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
         sy[k] = static_cast<std::uint32_t>(static_cast<std::uint64_t>(gy));
     }
     // The wide walk's exact value at a point (relative sub-pixel coordinates): a0 + (d1·n1 + d2·n2) / A with
-    // one rounding.
-    auto exact = [&](std::uint32_t (&acc)[M], std::int64_t px, std::int64_t py) {
+    // one rounding. (Generic, so that the narrow walk, which never calls it, does not instantiate it.)
+    auto exact = [&](const auto& w, std::uint32_t (&acc)[M], std::int64_t px, std::int64_t py) {
         const std::int64_t n1 = n1_at(px, py), n2 = n2_at(px, py);
 #pragma GCC unroll 8
-        for (std::size_t k = 0; k < N; ++k) acc[k] = base[k] + static_cast<std::uint32_t>(inv_area.scale(d1[k] * n1 + d2[k] * n2, step_bits));
+        for (std::size_t k = 0; k < N; ++k) acc[k] = w.base[k] + static_cast<std::uint32_t>(inv_area.scale(w.d1[k] * n1 + w.d2[k] * n2, step_bits));
     };
 
     // Which side the long edge (top -> bottom) is on: left when the middle vertex lies right of it. The
@@ -567,7 +573,7 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
             // nothing to start from
         } else if constexpr (!narrow) {
             for (int i = 0; i < n; ++i)
-                if (spans[i][0] < spans[i][1]) exact(start[i], 16 * (std::int64_t{spans[i][0]} - ox) + 8, std::int64_t{chunk_y} + 16 * i);
+                if (spans[i][0] < spans[i][1]) exact(wide, start[i], 16 * (std::int64_t{spans[i][0]} - ox) + 8, std::int64_t{chunk_y} + 16 * i);
         } else {
             if constexpr (Depth && !Weights && requires { shade.rows(0, 0, spans, at_o, sx, sy, std::uint32_t{0}, depth, 0); }) {
                 // The whole chunk walked by the shading stage (see rasterize()).

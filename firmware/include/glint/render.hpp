@@ -819,7 +819,6 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         using Planes = detail::AttributePlanes<6>;
                         const int sp_bits = 30 - detail::bit_length(static_cast<std::uint32_t>(p_max));  // >= -1
                         const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
-                        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift});
                         // One light: runs of pixels (DirectionalPhong::Run), where the corners' normals are below
                         // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex); with a ramp and
                         // no highlight anywhere in the triangle, by the model without its specular term.
@@ -838,6 +837,9 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                             runs = n_max < (std::uint64_t{1} << 61);
                             free = runs && model.highlight_free(n, q);
                         }
+                        // Where no highlight can show, nothing reads the position: its planes are left zero (the
+                        // per-pixel model, which pixel_run may take, then sees the eye's point: no highlight).
+                        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift}, free ? 3 : 6);
                         detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
                         typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
                         if (runs) {
