@@ -185,6 +185,59 @@ OneLight one_light(const double (&l)[3], const PowerTable<>& t) {
     return o;
 }
 
+// A triangle for the highlight tests: corner normals spread up to 0.3 about a direction near the highlight
+// half the time, unit or, a quarter of the time, of lengths 0.5 to 1; positions spread up to 0.15 of the depth
+// about a point 0.3 to 2 units away, times `scale`. l: toward the light.
+struct Triangle {
+    std::int32_t n[3][3], p[3][3];
+};
+Triangle random_triangle(std::mt19937& rng, int t, const double (&l)[3], double scale) {
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    auto normalise = [](double (&u)[3], double len) {
+        const double r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        for (double& c : u) c *= len / r;
+    };
+    double pc[3], nc[3];
+    random_unit(rng, pc);
+    normalise(pc, uni(0.3, 2));
+    pc[2] = -std::abs(pc[2]);
+    if (t % 2 == 0) {
+        for (int k = 0; k < 3; ++k) nc[k] = l[k] - pc[k] / std::sqrt(pc[0] * pc[0] + pc[1] * pc[1] + pc[2] * pc[2]) + uni(-0.5, 0.5);
+        normalise(nc, 1);
+    } else {
+        random_unit(rng, nc);
+    }
+    const double n_spread = uni(0, 0.3), p_spread = uni(0, 0.15);
+    Triangle tri;
+    for (int k = 0; k < 3; ++k) {
+        double nk[3], pk[3];
+        for (int j = 0; j < 3; ++j) {
+            nk[j] = nc[j] + uni(-n_spread, n_spread);
+            pk[j] = pc[j] + uni(-p_spread, p_spread) * std::abs(pc[2]);
+        }
+        normalise(nk, t % 4 == 3 ? uni(0.5, 1) : 1);
+        for (int j = 0; j < 3; ++j) {
+            tri.n[k][j] = static_cast<std::int32_t>(std::lround(nk[j] * (1 << 30)));
+            tri.p[k][j] = static_cast<std::int32_t>(std::lround(pk[j] * scale));
+        }
+    }
+    return tri;
+}
+
+// R·V (double) for the normal n and the position p (raw, any scale), l toward the light; false where n·L <= 0.
+bool reflection(const double (&n_raw)[3], const double (&p_raw)[3], const double (&l)[3], double& rv) {
+    double nd[3], vd[3];
+    const double rn = std::sqrt(n_raw[0] * n_raw[0] + n_raw[1] * n_raw[1] + n_raw[2] * n_raw[2]),
+                 rp = std::sqrt(p_raw[0] * p_raw[0] + p_raw[1] * p_raw[1] + p_raw[2] * p_raw[2]);
+    for (int j = 0; j < 3; ++j) {
+        nd[j] = n_raw[j] / rn;
+        vd[j] = -p_raw[j] / rp;
+    }
+    const double ndl = nd[0] * l[0] + nd[1] * l[1] + nd[2] * l[2], ndv = nd[0] * vd[0] + nd[1] * vd[1] + nd[2] * vd[2];
+    rv = 2 * ndl * ndv - (l[0] * vd[0] + l[1] * vd[1] + l[2] * vd[2]);
+    return ndl > 0;
+}
+
 }  // namespace
 
 // One light: DirectionalPhong's runs (the dot products as polynomials in the pixel's index, exact at the
@@ -275,54 +328,25 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
 }
 
 // DirectionalPhong::highlight_free: a triangle it passes shows no highlight anywhere. Over random triangles
-// (corner normals spread up to 0.3 about a direction near the highlight half the time, unit or, a quarter of
-// the time, of lengths 0.5 to 1;
-// positions spread up to 0.15 of the depth about a point 0.3 to 2 units away), at random convex combinations of the corners:
+// (random_triangle), at random convex combinations of the corners:
 // R·V (double) below the table's window, and the model's colour equal to the model's without its specular
 // term, which is what the renderer draws for such a triangle. Also prints how many triangles it passes.
 TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
     std::mt19937 rng(41);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
-    auto normalise = [](double (&u)[3], double len) {
-        const double r = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-        for (double& c : u) c *= len / r;
-    };
-    auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
     int passed[3] = {}, tried[3] = {}, rejected_with_highlight = 0, samples = 0;
     double closest = -2;  // the largest R·V - r0 seen in a passed triangle
     for (int t = 0; t < 30000; ++t) {
         double l[3];
-        unit(l);
+        random_unit(rng, l);
         const PowerTable<>& table = tables[t % 3];
         const OneLight scene = one_light(l, table);
         const detail::DirectionalPhong<1> model(scene.material, scene.lights, true), diffuse(scene.material, scene.lights, false);
         const double r0 = (std::ldexp(1.0, 30) - std::ldexp(double(table.tk_end), table.shift)) / std::ldexp(1.0, 30);
-        // The triangle: its centre point and its normals' direction (near the half vector half the time).
-        double pc[3], nc[3];
-        unit(pc);
-        normalise(pc, uni(0.3, 2));
-        pc[2] = -std::abs(pc[2]);
-        if (t % 2 == 0) {
-            for (int k = 0; k < 3; ++k) nc[k] = l[k] - pc[k] / std::sqrt(pc[0] * pc[0] + pc[1] * pc[1] + pc[2] * pc[2]) + uni(-0.5, 0.5);
-            normalise(nc, 1);
-        } else {
-            unit(nc);
-        }
-        const double n_spread = uni(0, 0.3), p_spread = uni(0, 0.15), scale = std::ldexp(1.0, 16 + t % 5);
-        std::int32_t n[3][3], p[3][3];
-        for (int k = 0; k < 3; ++k) {
-            double nk[3], pk[3];
-            for (int j = 0; j < 3; ++j) {
-                nk[j] = nc[j] + uni(-n_spread, n_spread);
-                pk[j] = pc[j] + uni(-p_spread, p_spread) * std::abs(pc[2]);
-            }
-            normalise(nk, t % 4 == 3 ? uni(0.5, 1) : 1);
-            for (int j = 0; j < 3; ++j) {
-                n[k][j] = static_cast<std::int32_t>(std::lround(nk[j] * (1 << 30)));
-                p[k][j] = static_cast<std::int32_t>(std::lround(pk[j] * scale));
-            }
-        }
+        const Triangle tri = random_triangle(rng, t, l, std::ldexp(1.0, 16 + t % 5));
+        const auto& n = tri.n;
+        const auto& p = tri.p;
         const bool free = model.highlight_free(n, p);
         ++tried[t % 3];
         passed[t % 3] += free;
@@ -336,18 +360,15 @@ TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
                 w[0] = uni(0, 1), w[1] = uni(0, 1 - w[0]), w[2] = 1 - w[0] - w[1];
             }
             std::int32_t ni[3], pi[3];
-            double nd[3], vd[3];
+            double nd[3], pd[3];
             for (int j = 0; j < 3; ++j) {
                 nd[j] = w[0] * n[0][j] + w[1] * n[1][j] + w[2] * n[2][j];
-                vd[j] = -(w[0] * p[0][j] + w[1] * p[1][j] + w[2] * p[2][j]);
+                pd[j] = w[0] * p[0][j] + w[1] * p[1][j] + w[2] * p[2][j];
                 ni[j] = static_cast<std::int32_t>(std::lround(nd[j]));
-                pi[j] = static_cast<std::int32_t>(std::lround(-vd[j]));
+                pi[j] = static_cast<std::int32_t>(std::lround(pd[j]));
             }
-            normalise(nd, 1);
-            normalise(vd, 1);
-            const double ndl = nd[0] * l[0] + nd[1] * l[1] + nd[2] * l[2], ndv = nd[0] * vd[0] + nd[1] * vd[1] + nd[2] * vd[2];
-            const double rv = 2 * ndl * ndv - (l[0] * vd[0] + l[1] * vd[1] + l[2] * vd[2]);
-            highlight = highlight || (ndl > 0 && rv >= r0);
+            double rv = 0;
+            highlight = (reflection(nd, pd, l, rv) && rv >= r0) || highlight;
             if (!free) continue;
             ++samples;
             closest = std::max(closest, rv - r0);
@@ -366,6 +387,98 @@ TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
     EXPECT_GT(passed[2], tried[2] / 3);
     EXPECT_GT(closest, -0.02);
     EXPECT_GT(rejected_with_highlight, 10000);
+}
+
+// DirectionalPhong::run_skip: the pixels a run skips after a highlight test (growth()'s bound on how fast R·V
+// grows) show no highlight. Over runs of 16 pixels between random convex combinations of random triangles'
+// corners (random_triangle, the positions read as the renderer reads them), walked as
+// PhongSpans::runs walks them: every skipped lit pixel's R·V (double) below the table's window, and the
+// model's colour there equal to the model's without its specular term. Prints how many pixels were skipped.
+TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
+    using Model = detail::DirectionalPhong<1>;
+    std::mt19937 rng(43);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
+    int tests = 0, skipped = 0, lit = 0, bounded = 0;
+    double closest = -2;  // the largest R·V - r0 at a skipped pixel
+    for (int t = 0; t < 20000; ++t) {
+        double l[3];
+        random_unit(rng, l);
+        const PowerTable<>& table = tables[t % 3];
+        const OneLight scene = one_light(l, table);
+        const Model model(scene.material, scene.lights, true), diffuse(scene.material, scene.lights, false);
+        const double r0 = (std::ldexp(1.0, 30) - std::ldexp(double(table.tk_end), table.shift)) / std::ldexp(1.0, 30);
+        Triangle tri = random_triangle(rng, t, l, std::ldexp(1.0, 20));
+        std::int32_t p_max = 1;  // the positions read as render() reads them: the largest in [2^29, 2^30)
+        for (auto& pk : tri.p)
+            for (std::int32_t x : pk) p_max = std::max(p_max, std::abs(x));
+        for (auto& pk : tri.p)
+            for (std::int32_t& x : pk) x *= 1 << (30 - detail::bit_length(static_cast<std::uint32_t>(p_max)));
+        // The run: from one convex combination of the corners to another, 15 pixels on.
+        std::int32_t ends[2][2][3];  // [end][normal, position][axis]
+        for (auto& e : ends) {
+            double w[3];
+            w[0] = uni(0, 1), w[1] = uni(0, 1 - w[0]), w[2] = 1 - w[0] - w[1];
+            for (int j = 0; j < 3; ++j) {
+                e[0][j] = static_cast<std::int32_t>(std::lround(w[0] * tri.n[0][j] + w[1] * tri.n[1][j] + w[2] * tri.n[2][j]));
+                e[1][j] = static_cast<std::int32_t>(std::lround(w[0] * tri.p[0][j] + w[1] * tri.p[1][j] + w[2] * tri.p[2][j]));
+            }
+        }
+        std::int32_t gn[3], gp[3];
+        for (int j = 0; j < 3; ++j) {
+            gn[j] = (ends[1][0][j] - ends[0][0][j]) / 15;
+            gp[j] = (ends[1][1][j] - ends[0][1][j]) / 15;
+        }
+        Model::RunSteps st;
+        model.run_steps(st, gn, gp);
+        st.lip = model.growth(tri.n, tri.p, gn, gp);
+        bounded += st.lip != 0;
+        Model::Run run{};
+        model.start_run(run, st, ends[0][0], ends[0][1]);
+        std::uint32_t next = 0;
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            std::int32_t ni[3], pi[3];
+            double nd[3], pd[3];
+            for (int j = 0; j < 3; ++j) {
+                ni[j] = ends[0][0][j] + static_cast<std::int32_t>(i) * gn[j];
+                pi[j] = ends[0][1][j] + static_cast<std::int32_t>(i) * gp[j];
+                nd[j] = ni[j];
+                pd[j] = pi[j];
+            }
+            const std::uint32_t nn = run.nn[0] + i * (run.nn[1] + i * st.nn2);
+            const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a) + i * static_cast<std::uint32_t>(st.a1));
+            if (nn < Model::least_nn || a <= 0) continue;
+            ++lit;
+            int h = 0;
+            std::uint32_t rn = 0;
+            const std::uint32_t ndl = Model::run_ndl(nn, a, h, rn);
+            if (i >= next) {  // tested, as the walk tests it
+                const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);
+                if (vv < (Model::least_nn << 2)) continue;
+                const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.nv[0]) +
+                                                          i * (static_cast<std::uint32_t>(run.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
+                const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
+                std::int32_t sv = 0;
+                ++tests;
+                next = i + 1;
+                if (!Model::may_show(model.below, ndl, h, rn, nv, vv, lv, sv)) next += model.run_skip(st, sv, vv);
+                continue;
+            }
+            ++skipped;
+            double rv = 0;
+            reflection(nd, pd, l, rv);
+            closest = std::max(closest, rv - r0);
+            ASSERT_LT(rv, r0) << "run " << t << ", pixel " << i;
+            const Rgb<u1_15> with = model(ni, pi), without = diffuse(ni, pi);
+            for (std::size_t c = 0; c < 3; ++c) ASSERT_EQ(with[c].raw, without[c].raw) << "run " << t << ", pixel " << i << ", channel " << c;
+        }
+    }
+    std::printf("run_skip: %d of %d runs with a bound; %d lit pixels, %d tested, %d skipped; closest skipped R·V - r0 = %.4f\n", bounded, 20000,
+                lit, tests, skipped, closest);
+    // Not vacuous: a third of these runs' lit pixels (normals turning by up to 0.6 over 16 pixels) are skipped,
+    // some within 0.01 of the window.
+    EXPECT_GT(skipped, lit / 3);
+    EXPECT_GT(closest, -0.01);
 }
 
 // DirectionalPhong's inverse root over its whole range (every 257th argument): within the 2^-22.3 its

@@ -157,6 +157,8 @@ struct DirectionalPhong {
     // (t at or past tk_end << shift is past its window). below = r0² (1 - 2^-12) / 2^28, so that s² < below · M
     // (s = R·V |v| as formed, M = |v|² as rsqrt31 takes it) says R·V < r0 (1 - 2^-13) without the view's root.
     std::uint32_t below = 0;
+    // r0 less 2^-10 (26 fraction bits): a run's pixel whose R·V is surely below it (run_skip) shows no highlight.
+    std::uint32_t r0_margin = 0;
 
     constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool with_specular)
         : count(ls.count < MaxLights ? ls.count : MaxLights), shininess(with_specular && m.has_specular() ? m.shininess : nullptr) {
@@ -166,6 +168,7 @@ struct DirectionalPhong {
             if (zero_from > 0) {
                 const auto r0 = static_cast<std::uint64_t>(zero_from >> 4);
                 below = static_cast<std::uint32_t>((r0 * r0 - ((r0 * r0) >> 12)) >> 28);
+                r0_margin = r0 > (1u << 16) ? static_cast<std::uint32_t>(r0 - (1u << 16)) : 0;
             }
         }
         for (int i = 0; i < count; ++i) {
@@ -311,6 +314,7 @@ struct DirectionalPhong {
         std::uint32_t nn2 = 0, vv2 = 0;
         std::int32_t a1 = 0, nv2 = 0, lv1 = 0;
         bool view = false;  // the view's coefficients formed (specular, and a highlight can show)
+        std::uint32_t lip = 0;  // with view: how fast R·V can grow along a run (growth()); 0: unknown
     };
     // A run's coefficients of 1 and i (those of i², and of i in the linear ones, are its triangle's: st).
     struct Run {
@@ -419,6 +423,63 @@ struct DirectionalPhong {
         r.nv[0] = round_down(dot64(n, v), 31);
         r.nv[1] = round_down(dot64(n, st.gv) + dot64(st.gn, v), 31);
         r.lv = round_down(dot64(term[0].l, v), 31);
+    }
+    // s · 2^-t in [2^30, 2^32) for s in [1, 2^64), t even (negative: shifted up), truncated: rsqrt31's argument.
+    static constexpr std::uint32_t reduce(std::uint64_t s, int& t) {
+        t = (bit_length(s) - 31) & ~1;
+        return static_cast<std::uint32_t>(t >= 0 ? s >> t : s << -t);
+    }
+    // sqrt(num / den) with 26 fraction bits for den >= 1, at most 2^31: within about 2^-21 below the root, +1.
+    static constexpr std::uint32_t root_ratio(std::uint64_t num, std::uint64_t den) {
+        if (num == 0) return 0;
+        int tn = 0, td = 0;
+        const std::uint32_t mn = reduce(num, tn), md = reduce(den, td);
+        // rsqrt31(m) = 2^46 / sqrt(m): sqrt(mn) · 2^14, then sqrt(mn / md) · 2^60 (in (2^59, 2^61)).
+        const std::uint64_t p = std::uint64_t{hi(mn, rsqrt31(mn))} * rsqrt31(md);
+        const int sh = 34 - (tn - td) / 2;
+        if (sh <= 4) return 1u << 31;
+        const std::uint64_t r = (sh >= 64 ? 0 : p >> sh) + 1;
+        return r >= (std::uint64_t{1} << 31) ? 1u << 31 : static_cast<std::uint32_t>(r);
+    }
+    // How fast R·V can grow along a run of a triangle (its RunSteps' lip), from its corners' normals n[k] and
+    // positions q[k] (as the planes read them) and the steps per pixel gn and gq: at most 2|gn| / n_min +
+    // |gq| / v_min per pixel (26 fraction bits, rounded up), where n_min and v_min bound |n| and |v| = |q|
+    // inside from below. Why: along a run n moves by gn per pixel, so the unit normal turns by at most
+    // |gn| / |n| (its derivative is gn's part across it, over |n|), R by twice that, V likewise by |gq| / |v|,
+    // and R·V, a cosine, changes by at most the angles' sum. |x|² >= min over the corners' pairs of x_j·x_k
+    // for every convex combination x (a convex combination of those products). 0 where a bound is not
+    // positive, or where a pixel's |v|² could come near the least the runs take (4 least_nn, with 2^12 for
+    // their rounding): a pixel the walk skips must not need the per-pixel model.
+    constexpr std::uint32_t growth(const std::int32_t (&n)[3][3], const std::int32_t (&q)[3][3], const std::int32_t (&gn)[3], const std::int32_t (&gq)[3]) const {
+        auto least_dot = [](const std::int32_t (&x)[3][3]) {  // (|x_k| < 2^31.5 here: the products below 2^63)
+            auto m = static_cast<std::int64_t>(dot64(x[0], x[0]));
+            for (int j = 0; j < 3; ++j)
+                for (int k = j; k < 3; ++k) {
+                    const auto d = static_cast<std::int64_t>(dot64(x[j], x[k]));
+                    m = d < m ? d : m;
+                }
+            return m;
+        };
+        const std::int64_t n2 = least_dot(n), v2 = least_dot(q);
+        if (n2 <= 0 || v2 <= 0 || (static_cast<std::uint64_t>(v2) >> 30) < (least_nn << 2) + (1u << 12)) return 0;
+        std::uint64_t lip = 2 * std::uint64_t{root_ratio(dot64(gn, gn), static_cast<std::uint64_t>(n2))} +
+                            root_ratio(dot64(gq, gq), static_cast<std::uint64_t>(v2));
+        lip += (lip >> 12) + 2;  // the roots' errors
+        return lip >= (std::uint64_t{1} << 31) ? 1u << 31 : static_cast<std::uint32_t>(lip);
+    }
+    // After a run's lit pixel whose highlight may_show() ruled out (its s = R·V |v| in sv and |v|² in vv): how
+    // many of the run's next pixels surely show none either, at most 15: R·V, formed here (as run_power does),
+    // and r0_margin apart, grows by at most st.lip per pixel. (The margin covers the pixels' roundings.)
+    constexpr std::uint32_t run_skip(const RunSteps& st, std::int32_t sv, std::uint32_t vv) const {
+        if (st.lip == 0) return 0;
+        std::uint32_t rv = 0;
+        if (sv > 0) {
+            const int hv = (32 - bit_length(vv)) >> 1;
+            rv = (hi(static_cast<std::uint32_t>(sv), rsqrt31(vv << (2 * hv))) << hv) >> 2;
+        }
+        if (rv >= r0_margin) return 0;
+        const std::uint32_t k = (r0_margin - rv) / st.lip;
+        return k < 15 ? k : 15;
     }
     static constexpr std::uint32_t least_nn = 1u << 22;  // a run's pixel with a shorter |n|² takes operator()
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and

@@ -361,18 +361,12 @@ struct PhongSpans {
         // The second differences and the linear steps: the triangle's.
         const typename Model::RunSteps& st = *steps;
         const std::uint32_t ddn = 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
-        [[maybe_unused]] const std::uint32_t ddv = 2 * st.vv2, ddnv = 2 * static_cast<std::uint32_t>(st.nv2), dlv = static_cast<std::uint32_t>(st.lv1);
         for (int c = c0; c < c1;) {
             const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
             typename Model::Run run;
             start_run(run, c, row);
             std::uint32_t nn = run.nn[0], dn = run.nn[1] + st.nn2, a = static_cast<std::uint32_t>(run.a);
-            [[maybe_unused]] std::uint32_t vv = 0, dv = 0, nv = 0, dnv = 0, lv = 0;
-            if constexpr (Spec) {
-                vv = run.vv[0], dv = run.vv[1] + st.vv2;
-                nv = static_cast<std::uint32_t>(run.nv[0]), dnv = static_cast<std::uint32_t>(run.nv[1]) + static_cast<std::uint32_t>(st.nv2);
-                lv = static_cast<std::uint32_t>(run.lv);
-            }
+            [[maybe_unused]] std::uint32_t next = 0;  // Spec: the run's next pixel to be tested (run_skip)
             for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(len); ++i, p += Format::bytes) {
                 [&]() __attribute__((always_inline)) {
                     if constexpr (Test) {
@@ -388,12 +382,20 @@ struct PhongSpans {
                     std::uint32_t rn = 0;
                     const std::uint32_t ndl = Model::run_ndl(nn, static_cast<std::int32_t>(a), h, rn);
                     if constexpr (Spec) {
-                        if (static_cast<std::int32_t>(a) > 0) {
+                        if (static_cast<std::int32_t>(a) > 0 && i >= next) {
+                            // The view's values at i (at()'s Horner forms), only where the pixel is tested.
+                            const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);
                             if (vv < (Model::least_nn << 2)) return pixel_run(p, run, i, c, row);
+                            const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.nv[0]) +
+                                                                      i * (static_cast<std::uint32_t>(run.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
+                            const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
                             std::int32_t sv = 0;
-                            if (Model::may_show(below, ndl, h, rn, static_cast<std::int32_t>(nv), vv, static_cast<std::int32_t>(lv), sv)) {
+                            next = i + 1;
+                            if (Model::may_show(below, ndl, h, rn, nv, vv, lv, sv)) {
                                 const std::uint32_t x_n = power(sv, vv);
                                 if (x_n != 0) return highlight(p, ndl, x_n);
+                            } else {
+                                next += skip(sv, vv);
                             }
                         }
                     }
@@ -401,7 +403,6 @@ struct PhongSpans {
                     else diffuse(p, ndl);
                 }();
                 nn += dn, dn += ddn, a += da;
-                if constexpr (Spec) vv += dv, dv += ddv, nv += dnv, dnv += ddnv, lv += dlv;
             }
             c += len;
         }
@@ -414,6 +415,7 @@ struct PhongSpans {
     }
     // (Functions of their own: the run's walk keeps its registers.)
     [[gnu::noinline]] constexpr std::uint32_t power(std::int32_t sv, std::uint32_t vv) const { return model.run_power(sv, vv); }
+    [[gnu::noinline]] constexpr std::uint32_t skip(std::int32_t sv, std::uint32_t vv) const { return model.run_skip(*steps, sv, vv); }
     [[gnu::noinline]] constexpr void highlight(std::uint8_t* p, std::uint32_t ndl, std::uint32_t x_n) const { Format::store(p, model.run_colour(ndl, x_n)); }
     [[gnu::noinline]] constexpr void diffuse(std::uint8_t* p, std::uint32_t ndl) const { Format::store(p, model.run_colour(ndl, 0)); }
     // A function of its own: the model needs every register, the span's walk keeps its own.
@@ -823,9 +825,9 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex); with a ramp and
                         // no highlight anywhere in the triangle, by the model without its specular term.
                         bool runs = false, free = false;
+                        std::int32_t n[3][3], q[3][3];  // the corners' normals and positions (as read, below)
                         if (model.count == 1) {
                             std::uint64_t n_max = 0;
-                            std::int32_t n[3][3], q[3][3];
                             for (int k = 0; k < 3; ++k) {
                                 for (int a = 0; a < 3; ++a) {
                                     n[k][a] = values[a][k];
@@ -845,6 +847,12 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (runs) {
                             const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
                             model.run_steps(steps, gn, gq, !free);
+                            if (steps.view) {  // how far a pixel's highlight test rules out the run's next ones
+                                const int read = sp_bits > Planes::frac ? Planes::frac : sp_bits;
+                                for (auto& qk : q)
+                                    for (std::int32_t& x : qk) x = read >= 0 ? static_cast<std::int32_t>(static_cast<std::uint32_t>(x) << read) : x >> 1;
+                                steps.lip = model.growth(n, q, gn, gq);
+                            }
                             shade.steps = &steps;
                             if (phong_ramp) shade.ramp = obj.ramp;
                         }
