@@ -399,7 +399,7 @@ struct PhongSpans {
                             }
                         }
                     }
-                    if constexpr (Ramp) copy_entry<Format>(p, entries, stepped(ndl) >> ramp_shift<Format>);
+                    if constexpr (Ramp) copy_entry<Format>(p, entries, entry(ndl));
                     else diffuse(p, ndl);
                 }();
                 nn += dn, dn += ddn, a += da;
@@ -422,8 +422,10 @@ struct PhongSpans {
     [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
         Format::store(p, model(n, q));
     }
-    // N·L (27 fraction bits) as the stepped u1_15 value (with half a unit) whose ramp entry is read.
-    static constexpr std::uint32_t stepped(std::uint32_t ndl) { return (ndl << 2) + (1u << (step_bits - 1)); }
+    // The ramp entry of N·L (27 fraction bits, at most 1): that of the stepped u1_15 value (ndl · 4, with half
+    // a unit), ((ndl << 2) + 2^(step_bits - 1)) >> ramp_shift, with the shift by two taken out (one
+    // instruction less per pixel).
+    static constexpr std::uint32_t entry(std::uint32_t ndl) { return (ndl + (1u << (step_bits - 3))) >> (ramp_shift<Format> - 2); }
     [[gnu::noinline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
         planes.template near<0>(c, row, n);
