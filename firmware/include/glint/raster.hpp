@@ -254,16 +254,17 @@ struct AttributePlanes {
 
     // values[k][0..2] at the vertices; shifts[k] in [0, frac + 1] (frac + 1: read halved). Only the first
     // `count` planes are formed: the others read 0.
-    constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
+    [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
                               std::size_t count = n) {
         const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
         const Reciprocal inv(static_cast<std::uint64_t>(box.area_signed * sign));
-        const std::int64_t dx10 = std::int64_t{v[1].x} - v[0].x, dy10 = std::int64_t{v[1].y} - v[0].y;
-        const std::int64_t dx20 = std::int64_t{v[2].x} - v[0].x, dy20 = std::int64_t{v[2].y} - v[0].y;
+        // The edges' components times the area's sign (once, not per attribute).
+        const std::int64_t dx10 = sign * (std::int64_t{v[1].x} - v[0].x), dy10 = sign * (std::int64_t{v[1].y} - v[0].y);
+        const std::int64_t dx20 = sign * (std::int64_t{v[2].x} - v[0].x), dy20 = sign * (std::int64_t{v[2].y} - v[0].y);
         for (std::size_t k = 0; k < count; ++k) {
             const std::int64_t d1 = std::int64_t{values[k][1]} - values[k][0], d2 = std::int64_t{values[k][2]} - values[k][0];
             // Per sub-pixel: the weights' gradients (twice the sub-triangle areas over twice the triangle's).
-            const std::int64_t sx = inv.scale(sign * (d1 * dy20 - d2 * dy10), frac), sy = inv.scale(sign * (d2 * dx10 - d1 * dx20), frac);
+            const std::int64_t sx = inv.scale(d1 * dy20 - d2 * dy10, frac), sy = inv.scale(d2 * dx10 - d1 * dx20, frac);
             const auto ux = static_cast<std::uint64_t>(sx), uy = static_cast<std::uint64_t>(sy);
             const int shift = shifts[k];
             // At pixel (0, 0)'s centre (8, 8), from vertex 0; the bias rounds the value read.
