@@ -245,7 +245,8 @@ bool reflection(const double (&n_raw)[3], const double (&p_raw)[3], const double
 // normals turn by up to 60 degrees and shorten to half (as between a triangle's corners), at positions read
 // at 2^28 to 2^30 per component (as the renderer reads them; 2^25: below the runs' range, the per-pixel
 // model), for n = 1, 32 and 1000 and highlights. Colours within 1, 5 and 12 units of u1_15 (at n = 1000 a
-// 700th of an 8-bit level); diffuse pixels' N·L within 2^-20.
+// 700th of an 8-bit level); diffuse pixels' N·L within 2^-20, and as the walk forms it: from the coarse root
+// (run_ndl<true>, the pixels read from the ramp) within 2^-17, refined (the tested pixels) within 2^-20.
 TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     std::mt19937 rng(23);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -253,7 +254,7 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
     int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0;
     const int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
-    double worst_ndl = 0;
+    double worst_ndl = 0, worst_coarse = 0, worst_refined = 0;
     for (int t = 0; t < 40000; ++t) {
         double l[3];
         unit(l);
@@ -316,15 +317,24 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                 const double nn = double(ni[0]) * ni[0] + double(ni[1]) * ni[1] + double(ni[2]) * ni[2];
                 const double cos_nl = std::max(0.0, (ni[0] * l[0] + ni[1] * l[1] + ni[2] * l[2]) / std::sqrt(nn));
                 worst_ndl = std::max(worst_ndl, std::fabs(ndl / double(1 << 27) - cos_nl));
+                // The walk's: coarse where the pixel is read from the ramp, refined where it is tested.
+                int hc = 0;
+                std::uint32_t rc = 0;
+                const std::uint32_t coarse = detail::DirectionalPhong<1>::run_ndl<true>(nn_i, a_i, hc, rc);
+                worst_coarse = std::max(worst_coarse, std::fabs(coarse / double(1 << 27) - cos_nl));
+                const std::uint32_t fine = detail::DirectionalPhong<1>::refine_ndl(nn_i, a_i, hc, rc);
+                worst_refined = std::max(worst_refined, std::fabs(fine / double(1 << 27) - cos_nl));
             }
         }
     }
     std::printf("Phong runs: %d pixels (%d with a highlight, %d lit, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
-                "for n = 1 / 32 / 1000; N·L within %.2e\n",
-                pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl);
+                "for n = 1 / 32 / 1000; N·L within %.2e (coarse: %.2e, refined: %.2e)\n",
+                pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl, worst_coarse, worst_refined);
     EXPECT_GT(highlights, 20000);
     EXPECT_GT(diffuse, 100000);
     EXPECT_LE(worst_ndl, std::ldexp(1.0, -20));
+    EXPECT_LE(worst_refined, std::ldexp(1.0, -20));
+    EXPECT_LE(worst_coarse, std::ldexp(1.0, -17));  // a 128th of a ramp entry (RGB565: 2^-10 wide)
 }
 
 // DirectionalPhong::highlight_free: a triangle it passes shows no highlight anywhere. Over random triangles

@@ -206,13 +206,17 @@ struct DirectionalPhong {
     // one step would reach 2^-26, but cost the M3 more than the second step, and the model's error against
     // the judge is set by the power table's interpolation anyway (test_illumination).
     [[gnu::always_inline]] static constexpr std::uint32_t rsqrt31(std::uint32_t m) {
-        std::uint32_t y = std::uint32_t{rsqrt_seed.v[(m >> 26) - 16]} << 15;
-#pragma GCC unroll 2
-        for (int i = 0; i < 2; ++i) {
-            const std::uint32_t t = (3u << 28) - hi(m, hi(y, y));  // (3 - m y²) · 2^28
-            y = static_cast<std::uint32_t>(mul_wide(y, t) >> 29);
-        }
-        return y;
+        return newton(m, newton(m, std::uint32_t{rsqrt_seed.v[(m >> 26) - 16]} << 15));
+    }
+    // One Newton step y(3 - m y²)/2 toward 2^31 / sqrt(m / 2^30).
+    [[gnu::always_inline]] static constexpr std::uint32_t newton(std::uint32_t m, std::uint32_t y) {
+        const std::uint32_t t = (3u << 28) - hi(m, hi(y, y));  // (3 - m y²) · 2^28
+        return static_cast<std::uint32_t>(mul_wide(y, t) >> 29);
+    }
+    // The same root from the finer seed (vec3.hpp) and one step: within 2^-17.4, enough for a ramp entry (2^-10
+    // wide) and a step cheaper per pixel; a second step (newton()) makes it closer than rsqrt31's.
+    [[gnu::always_inline]] static constexpr std::uint32_t rsqrt31_coarse(std::uint32_t m) {
+        return newton(m, std::uint32_t{fine_rsqrt_seed.v[(m >> 23) - 128]} << 15);
     }
     // v scaled by 2^e (exact; e = -1 halves) to a length in [2^30, 2^31), given s = |v|² in [1, 2^64); returns
     // |v · 2^e|² / 2^30 in [2^30, 2^32), rsqrt31's argument.
@@ -483,14 +487,24 @@ struct DirectionalPhong {
     }
     static constexpr std::uint32_t least_nn = 1u << 22;  // a run's pixel with a shorter |n|² takes operator()
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and
-    // n·L (a), as at() forms it; h and rn as at() uses them: 1/|n| = rn·2^(h - 31).
+    // n·L (a), as at() forms it; h and rn as at() uses them: 1/|n| = rn·2^(h - 31). Coarse: rn from
+    // rsqrt31_coarse (N·L within 2^-17, for a pixel read from the ramp); refine_ndl() then makes it fine.
+    template <bool Coarse = false>
     [[gnu::always_inline]] static constexpr std::uint32_t run_ndl(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
         if (a <= 0) return 0;
         // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
         h = (32 - bit_length(nn)) >> 1;
-        rn = rsqrt31(nn << (2 * h));
+        rn = Coarse ? rsqrt31_coarse(nn << (2 * h)) : rsqrt31(nn << (2 * h));
+        return ndl_of(a, h, rn);
+    }
+    [[gnu::always_inline]] static constexpr std::uint32_t ndl_of(std::int32_t a, int h, std::uint32_t rn) {
         const std::uint32_t ndl = (hi(static_cast<std::uint32_t>(a), rn) << h) >> 2;  // cos(N, L), 27 fraction bits
         return ndl > (1u << 27) ? 1u << 27 : ndl;
+    }
+    // A lit pixel's N·L from run_ndl<true>'s h and rn, with rn one Newton step finer (within 2^-29).
+    [[gnu::always_inline]] static constexpr std::uint32_t refine_ndl(std::uint32_t nn, std::int32_t a, int h, std::uint32_t& rn) {
+        rn = newton(nn << (2 * h), rn);
+        return ndl_of(a, h, rn);
     }
     // Whether a run's lit pixel (n·L > 0) may show a highlight, from run_ndl's results and its n·v, |v|² (at
     // least 4 least_nn) and L·v: s = R·V |v| (27 fraction bits, in sv) positive and not surely below the

@@ -358,6 +358,10 @@ struct PhongSpans {
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
         const std::uint8_t* const entries = ramp;
         [[maybe_unused]] const std::uint32_t below = model.below;
+        // A pixel read from a ramp whose entries are 2^-10 wide or wider (RGB565's) takes N·L from the coarse
+        // root (within 2^-17: a 128th of an entry), refined where its highlight is tested; a finer ramp's
+        // entries would come out different too often (test_regression: accuracy against the judge).
+        constexpr bool coarse = Ramp && ramp_bits<Format> <= 10;
         // The second differences and the linear steps: the triangle's.
         const typename Model::RunSteps& st = *steps;
         const std::uint32_t ddn = 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
@@ -380,9 +384,10 @@ struct PhongSpans {
                     if (nn < Model::least_nn) return pixel_run(p, run, i, c, row);
                     int h = 0;
                     std::uint32_t rn = 0;
-                    const std::uint32_t ndl = Model::run_ndl(nn, static_cast<std::int32_t>(a), h, rn);
+                    std::uint32_t ndl = Model::template run_ndl<coarse>(nn, static_cast<std::int32_t>(a), h, rn);
                     if constexpr (Spec) {
                         if (static_cast<std::int32_t>(a) > 0 && i >= next) {
+                            if constexpr (coarse) ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // the test's and the highlight's: fine
                             // The view's values at i (at()'s Horner forms), only where the pixel is tested.
                             const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);
                             if (vv < (Model::least_nn << 2)) return pixel_run(p, run, i, c, row);

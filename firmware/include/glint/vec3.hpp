@@ -84,6 +84,17 @@ consteval RsqrtSeed make_rsqrt_seed() {
     return t;
 }
 inline constexpr RsqrtSeed rsqrt_seed = make_rsqrt_seed();
+// A finer seed: 384 sub-intervals of width 1/128 (relative error below 2^-9; one Newton step then gives
+// 2^-17.4). 768 bytes, referenced only by the Phong runs' pixels without a highlight test (illumination.hpp).
+struct FineRsqrtSeed {
+    std::uint16_t v[384];
+};
+consteval FineRsqrtSeed make_fine_rsqrt_seed() {
+    FineRsqrtSeed t{};
+    for (int i = 0; i < 384; ++i) t.v[i] = static_cast<std::uint16_t>(65536.0 / ct::sqrt((128.0 + i + 0.5) / 128.0) + 0.5);
+    return t;
+}
+inline constexpr FineRsqrtSeed fine_rsqrt_seed = make_fine_rsqrt_seed();
 
 // 1/sqrt(m) for m in [1, 4) given as unsigned Q.F (m_raw in [2^F, 2^(F+2))); result Q.F in (0.5, 1].
 // Each Newton step squares the relative error (times 1.5): 2^-6 from the seed, 2^-11.4, 2^-22.3, 2^-44, then
