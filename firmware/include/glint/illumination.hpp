@@ -472,14 +472,15 @@ struct DirectionalPhong {
         return lip >= (std::uint64_t{1} << 31) ? 1u << 31 : static_cast<std::uint32_t>(lip);
     }
     // After a run's lit pixel whose highlight may_show() ruled out (its s = R·V |v| in sv and |v|² in vv): how
-    // many of the run's next pixels surely show none either, at most 15: R·V, formed here (as run_power does),
-    // and r0_margin apart, grows by at most st.lip per pixel. (The margin covers the pixels' roundings.)
+    // many of the run's next pixels surely show none either, at most 15: R·V, formed here (as run_power does,
+    // but from the coarse root), and r0_margin apart, grows by at most st.lip per pixel. (The margin covers
+    // the pixels' roundings and the root's 2^-17.)
     constexpr std::uint32_t run_skip(const RunSteps& st, std::int32_t sv, std::uint32_t vv) const {
         if (st.lip == 0) return 0;
         std::uint32_t rv = 0;
         if (sv > 0) {
             const int hv = (32 - bit_length(vv)) >> 1;
-            rv = (hi(static_cast<std::uint32_t>(sv), rsqrt31(vv << (2 * hv))) << hv) >> 2;
+            rv = (hi(static_cast<std::uint32_t>(sv), rsqrt31_coarse(vv << (2 * hv))) << hv) >> 2;
         }
         if (rv >= r0_margin) return 0;
         const std::uint32_t k = (r0_margin - rv) / st.lip;
