@@ -293,7 +293,8 @@ struct RampSpans {
 // run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
 // DirectionalPhong::at (one inverse root); a pixel without a highlight is its entry of N·L in `ramp`, if
 // given (runs(), which steps the polynomials and tests for the highlight itself, except in a triangle where
-// none can show: then `steps` has no view). The rasterizer hands over whole spans (span());
+// none can show, whose `steps` have no view, and at the pixels a failed test rules out: run_skip). The
+// rasterizer hands over whole spans (span());
 // the model's colour is a function of its own (it needs every register, the walk keeps its values and the
 // depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
 // fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.
@@ -347,12 +348,13 @@ struct PhongSpans {
         }
         return true;
     }
-    // Runs of pixels: each pixel's N·L, the run's polynomials stepped by differences here (the same values as
-    // at()'s, modulo 2^32); a pixel without a highlight takes its ramp entry (Ramp) or the diffuse colour,
-    // one that may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show) the
-    // model's colour, one whose vectors are too short for the run's units pixel_run's (without Spec only for
-    // a short |n|², where at() reads nothing of the view: the model then gives the diffuse colour,
-    // highlight_free having passed the triangle).
+    // Runs of pixels: each pixel's N·L, |n|² and n·L stepped by differences here (the same values as at()'s,
+    // modulo 2^32); a pixel without a highlight takes its ramp entry (Ramp) or the diffuse colour, one that
+    // may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show, evaluated at the
+    // lit pixels tested: the run's first, and each after one whose test failed and the run_skip pixels
+    // after it) the model's colour, one whose vectors are too short for the run's units pixel_run's (without
+    // Spec only for a short |n|², where at() reads nothing of the view: the model then gives the diffuse
+    // colour, highlight_free having passed the triangle).
     template <bool Test, bool Spec, bool Ramp>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {

@@ -85,7 +85,7 @@ consteval RsqrtSeed make_rsqrt_seed() {
 }
 inline constexpr RsqrtSeed rsqrt_seed = make_rsqrt_seed();
 // A finer seed: 384 sub-intervals of width 1/128 (relative error below 2^-9; one Newton step then gives
-// 2^-17.4). 768 bytes, referenced only by the Phong runs' pixels without a highlight test (illumination.hpp).
+// 2^-17.4). 768 bytes, referenced only by the Phong runs' coarse root (illumination.hpp: rsqrt31_coarse).
 struct FineRsqrtSeed {
     std::uint16_t v[384];
 };
