@@ -350,9 +350,9 @@ struct PhongSpans {
     }
     // Runs of pixels: each pixel's N·L, |n|² and n·L stepped by differences here (the same values as at()'s,
     // modulo 2^32); a pixel without a highlight takes its ramp entry (Ramp) or the diffuse colour, one that
-    // may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show, evaluated at the
-    // lit pixels tested: the run's first, and each after one whose test failed and the run_skip pixels
-    // after it) the model's colour, one whose vectors are too short for the run's units pixel_run's (without
+    // may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show, evaluated only at
+    // the lit pixels tested: every one from the run's first on, except the run_skip() pixels that a failed
+    // test rules out) the model's colour, one whose vectors are too short for the run's units pixel_run's (without
     // Spec only for a short |n|², where at() reads nothing of the view: the model then gives the diffuse
     // colour, highlight_free having passed the triangle).
     template <bool Test, bool Spec, bool Ramp>
