@@ -399,8 +399,7 @@ struct PhongSpans {
                             std::int32_t sv = 0;
                             next = i + 1;
                             if (Model::may_show(below, ndl, h, rn, nv, vv, lv, sv)) {
-                                const std::uint32_t x_n = power(sv, vv);
-                                if (x_n != 0) return highlight(p, ndl, x_n);
+                                if (highlight(p, ndl, sv, vv)) return;
                             } else {
                                 next += skip(sv, vv);
                             }
@@ -421,9 +420,14 @@ struct PhongSpans {
         else runs<Test, false, false>(p, z, zacc, dz, row, c0, c1);
     }
     // (Functions of their own: the run's walk keeps its registers.)
-    [[gnu::noinline]] constexpr std::uint32_t power(std::int32_t sv, std::uint32_t vv) const { return model.run_power(sv, vv); }
+    // The pixel's colour with its highlight, where the power table gives one (else false: nothing stored).
+    [[gnu::noinline]] constexpr bool highlight(std::uint8_t* p, std::uint32_t ndl, std::int32_t sv, std::uint32_t vv) const {
+        const std::uint32_t x_n = model.run_power(sv, vv);
+        if (x_n == 0) return false;
+        Format::store(p, model.run_colour(ndl, x_n));
+        return true;
+    }
     [[gnu::noinline]] constexpr std::uint32_t skip(std::int32_t sv, std::uint32_t vv) const { return model.run_skip(*steps, sv, vv); }
-    [[gnu::noinline]] constexpr void highlight(std::uint8_t* p, std::uint32_t ndl, std::uint32_t x_n) const { Format::store(p, model.run_colour(ndl, x_n)); }
     [[gnu::noinline]] constexpr void diffuse(std::uint8_t* p, std::uint32_t ndl) const { Format::store(p, model.run_colour(ndl, 0)); }
     // A function of its own: the model needs every register, the span's walk keeps its own.
     [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
