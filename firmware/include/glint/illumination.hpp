@@ -477,11 +477,7 @@ struct DirectionalPhong {
     // the pixels' roundings and the root's 2^-17.)
     constexpr std::uint32_t run_skip(const RunSteps& st, std::int32_t sv, std::uint32_t vv) const {
         if (st.lip == 0) return 0;
-        std::uint32_t rv = 0;
-        if (sv > 0) {
-            const int hv = (32 - bit_length(vv)) >> 1;
-            rv = (hi(static_cast<std::uint32_t>(sv), rsqrt31_coarse(vv << (2 * hv))) << hv) >> 2;
-        }
+        const std::uint32_t rv = sv > 0 ? run_rv<true>(sv, vv) : 0;
         if (rv >= r0_margin) return 0;
         const std::uint32_t k = (r0_margin - rv) / st.lip;
         return k < 15 ? k : 15;
@@ -521,11 +517,18 @@ struct DirectionalPhong {
         // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
         return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
     }
+    // R·V (26 fraction bits) from a positive s = R·V |v| and |v|² (at least 4 least_nn); Coarse: from
+    // rsqrt31_coarse (within 2^-17).
+    template <bool Coarse = false>
+    [[gnu::always_inline]] static constexpr std::uint32_t run_rv(std::int32_t sv, std::uint32_t vv) {
+        const int hv = (32 - bit_length(vv)) >> 1;
+        const std::uint32_t m = vv << (2 * hv);
+        const std::uint32_t rv_len = Coarse ? rsqrt31_coarse(m) : rsqrt31(m);  // 1/|v| = rv_len · 2^(hv - 46)
+        return (hi(static_cast<std::uint32_t>(sv), rv_len) << hv) >> 2;
+    }
     // x^n (21 fraction bits) where may_show() said the highlight may show, from its s and |v|².
     [[gnu::always_inline]] constexpr std::uint32_t run_power(std::int32_t sv, std::uint32_t vv) const {
-        const int hv = (32 - bit_length(vv)) >> 1;
-        const std::uint32_t rv_len = rsqrt31(vv << (2 * hv));  // 1/|v| = rv_len · 2^(hv - 46)
-        const std::uint32_t rv = (hi(static_cast<std::uint32_t>(sv), rv_len) << hv) >> 2;  // R·V, 26 fraction bits
+        const std::uint32_t rv = run_rv(sv, vv);
         constexpr std::uint32_t one = std::uint32_t{1} << 26;
         const std::int32_t x = static_cast<std::int32_t>(rv >= one ? one << 4 : rv << 4);  // q2_30
         return static_cast<std::uint32_t>((*shininess)(q2_30::from_raw(x)).raw) << 6;

@@ -15,6 +15,7 @@
 //     10^-3 to 10^6 units keeps its relative precision (attenuation needs d and d^2 precisely, see attenuation.hpp).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "glint/detail/ctmath.hpp"
@@ -73,28 +74,23 @@ struct DirectionAndLength {
 
 namespace detail {
 
-// Seed for rsqrt_1_4: 1/sqrt(m) at the centre of each of 48 sub-intervals of [1, 4) of width 1/16, as Q0.16
-// (relative error below 1/65, at the sub-intervals' ends). Computed by the compiler; 96 bytes of read-only data.
+// Seeds for inverse roots: 1/sqrt(m) at the centre of each of N sub-intervals of [1, 4) of width 3/N, as
+// Q0.16, computed by the compiler. rsqrt_seed (rsqrt_1_4, illumination.hpp's rsqrt31): 48 entries, relative
+// error below 1/65 at the sub-intervals' ends, 96 bytes. fine_rsqrt_seed: 384 entries, below 2^-9 (one Newton
+// step then gives 2^-17.4), 768 bytes, referenced only by the Phong runs' coarse root (rsqrt31_coarse).
+template <std::size_t N>
 struct RsqrtSeed {
-    std::uint16_t v[48];
+    std::uint16_t v[N];
 };
-consteval RsqrtSeed make_rsqrt_seed() {
-    RsqrtSeed t{};
-    for (int i = 0; i < 48; ++i) t.v[i] = static_cast<std::uint16_t>(65536.0 / ct::sqrt((16.0 + i + 0.5) / 16.0) + 0.5);
+template <std::size_t N>
+consteval RsqrtSeed<N> make_rsqrt_seed() {
+    RsqrtSeed<N> t{};
+    constexpr double w = static_cast<double>(N) / 3.0;  // sub-intervals per unit of m
+    for (std::size_t i = 0; i < N; ++i) t.v[i] = static_cast<std::uint16_t>(65536.0 / ct::sqrt((w + static_cast<double>(i) + 0.5) / w) + 0.5);
     return t;
 }
-inline constexpr RsqrtSeed rsqrt_seed = make_rsqrt_seed();
-// A finer seed: 384 sub-intervals of width 1/128 (relative error below 2^-9; one Newton step then gives
-// 2^-17.4). 768 bytes, referenced only by the Phong runs' coarse root (illumination.hpp: rsqrt31_coarse).
-struct FineRsqrtSeed {
-    std::uint16_t v[384];
-};
-consteval FineRsqrtSeed make_fine_rsqrt_seed() {
-    FineRsqrtSeed t{};
-    for (int i = 0; i < 384; ++i) t.v[i] = static_cast<std::uint16_t>(65536.0 / ct::sqrt((128.0 + i + 0.5) / 128.0) + 0.5);
-    return t;
-}
-inline constexpr FineRsqrtSeed fine_rsqrt_seed = make_fine_rsqrt_seed();
+inline constexpr RsqrtSeed<48> rsqrt_seed = make_rsqrt_seed<48>();
+inline constexpr RsqrtSeed<384> fine_rsqrt_seed = make_rsqrt_seed<384>();
 
 // 1/sqrt(m) for m in [1, 4) given as unsigned Q.F (m_raw in [2^F, 2^(F+2))); result Q.F in (0.5, 1].
 // Each Newton step squares the relative error (times 1.5): 2^-6 from the seed, 2^-11.4, 2^-22.3, 2^-44, then
