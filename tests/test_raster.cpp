@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -402,6 +403,54 @@ TEST(Raster, GouraudSpanSse2EqualsTheScalarLoop) {
             ASSERT_EQ(px[2 * i + 1], px_want[2 * i + 1]) << "span " << t << " of " << n << ", pixel " << i;
         }
     }
+}
+
+// The SSE2 ramp span (the host's Gouraud through a colour ramp, RGB565, behind the depth test) equals the
+// scalar loop of render.hpp's RampSpans: on random spans of 1 to 40 pixels, about half of them hidden, the
+// intensity running to the ramp's ends inside the span and past them beyond it. The groups' lanes past the
+// span come back as they were, and the ramp (exactly its size on the heap) is never read out of bounds
+// (the sanitizer build).
+TEST(Raster, RampSpanSse2EqualsTheScalarLoop) {
+    constexpr int shift = ramp_shift<Rgb565>, entries = ramp_entries<Rgb565>;
+    std::mt19937 rng(31);
+    std::vector<std::uint8_t> ramp(2 * entries);
+    for (std::uint8_t& b : ramp) b = static_cast<std::uint8_t>(rng());
+    int outside = 0;
+    for (int t = 0; t < 20000; ++t) {
+        const int n = 1 + static_cast<int>(rng() % 40);
+        const int room = (n + 7) & ~7;
+        std::uint32_t acc[2], step[2];
+        acc[0] = (1u << 26) + static_cast<std::uint32_t>(rng() % ((1u << 29) - (1u << 26)));
+        step[0] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rng() % (1u << 21)) - (1 << 20));
+        // The intensity from one end of the ramp's range to the other within the span: t in [0, 2^15]·2^14.
+        const std::uint32_t hi = std::uint32_t{1} << (15 + detail::step_bits);
+        const std::uint32_t a = static_cast<std::uint32_t>(rng() % (hi + 1)), b = static_cast<std::uint32_t>(rng() % (hi + 1));
+        acc[1] = a;
+        step[1] = n > 1 ? static_cast<std::uint32_t>((static_cast<std::int64_t>(b) - a) / (n - 1)) : 0;
+        std::vector<std::uint16_t> z(static_cast<std::size_t>(room)), z_want;
+        std::vector<std::uint8_t> px(static_cast<std::size_t>(2 * room)), px_want;
+        for (int i = 0; i < room; ++i) {
+            z[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(((acc[0] + static_cast<std::uint32_t>(i) * step[0]) >> 14) + (rng() % 2000) - 1000);
+            px[static_cast<std::size_t>(2 * i)] = static_cast<std::uint8_t>(rng());
+            px[static_cast<std::size_t>(2 * i + 1)] = static_cast<std::uint8_t>(rng());
+        }
+        z_want = z;
+        px_want = px;
+        std::uint32_t zs = acc[0], ts = acc[1];
+        for (int i = 0; i < n; ++i, zs += step[0], ts += step[1]) {
+            const auto z16 = static_cast<std::uint16_t>(zs >> detail::step_bits);
+            if (z16 < z_want[static_cast<std::size_t>(i)]) {
+                z_want[static_cast<std::size_t>(i)] = z16;
+                std::memcpy(&px_want[static_cast<std::size_t>(2 * i)], &ramp[2 * static_cast<std::size_t>(ts >> shift)], 2);
+            }
+        }
+        for (int i = n; i < room; ++i, ts += step[1]) outside += (ts >> shift) >= static_cast<std::uint32_t>(entries);
+        detail::ramp_span_rgb565_sse2<shift>(z.data(), px.data(), n, acc, detail::Sse2Steps(step), ramp.data(), entries - 1);
+        ASSERT_EQ(z, z_want) << "span " << t << " of " << n;
+        ASSERT_EQ(px, px_want) << "span " << t << " of " << n;
+    }
+    std::printf("ramp spans: %d lanes past a span's end whose entry lies past the ramp (clamped)\n", outside);
+    EXPECT_GT(outside, 1000);  // the clamp is exercised
 }
 #endif
 

@@ -166,10 +166,18 @@ struct EdgeWalker {
     constexpr void next() {  // N grows by qs·D + rs: r = q·D - N drops by rs, and below 0 the quotient steps once more
         r -= rs;
         q += qs;
+#if defined(__x86_64__)
+        // Without a branch: whether the remainder wraps follows the edge's slope, as good as random to a
+        // predictor, and a mispredicted branch costs more than three instructions.
+        const I wrap = r >> (8 * sizeof(I) - 1);  // -1 or 0
+        q -= wrap;
+        r += d & wrap;
+#else
         if (r < 0) {
             ++q;
             r += d;
         }
+#endif
     }
 };
 

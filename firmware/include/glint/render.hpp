@@ -240,7 +240,8 @@ template <typename Format>
 
 // Gouraud's pixels through a colour ramp (ramp.hpp): the stepped intensity's entry, copied. With the depth
 // test the shading stage walks a chunk's rows itself (raster.hpp's rows hook): two accumulators, a shift and
-// a copy per pixel.
+// a copy per pixel; RGB565 on Cortex-M by the assembly (detail/span_asm.hpp), on x86-64 eight pixels at a
+// time with SSE2 (detail/span_sse2.hpp).
 template <typename Format, bool Depth>
 struct RampSpans {
     static constexpr std::size_t M = plane_array<1, Depth>;
@@ -267,7 +268,17 @@ struct RampSpans {
 #endif
         if constexpr (Depth) {
             const std::uint32_t dz = dx[0], dt = dx[1];
+            const std::uint8_t* const entries = ramp;  // a local: the pixels' byte stores could alias the member
             std::uint32_t za = at[0] - col * dz, ta = at[1] - col * dt;  // at column 0
+#if defined(GLINT_SPAN_SSE2)
+            if constexpr (std::is_same_v<Format, Rgb565>) {
+                if (!std::is_constant_evaluated()) {
+                    detail::ramp_rows_rgb565_sse2<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, frame.width < z_stride ? frame.width : z_stride,
+                                                                       n, spans, za, ta, dx, dy, entries, ramp_entries<Format> - 1);
+                    return true;
+                }
+            }
+#endif
             for (int i = 0; i < n; ++i, za += dy[0], ta += dy[1], z += z_stride) {
                 const int c0 = spans[i][0], c1 = spans[i][1];
                 if (c0 >= c1) continue;
@@ -277,7 +288,7 @@ struct RampSpans {
                     const auto z16 = static_cast<std::uint16_t>(zs >> step_bits);
                     if (z16 < z[c]) {
                         z[c] = z16;
-                        put(p + c * Format::bytes, ts);
+                        copy_entry<Format>(p + c * Format::bytes, entries, ts >> ramp_shift<Format>);
                     }
                 }
             }

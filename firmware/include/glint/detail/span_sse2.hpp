@@ -1,26 +1,33 @@
-// glint/detail/span_sse2.hpp — Gouraud's RGB565 span behind the depth test with SSE2, eight pixels per step:
+// glint/detail/span_sse2.hpp — Gouraud's RGB565 spans behind the depth test with SSE2, eight pixels per step:
 // the host's counterpart of span_asm.hpp (x86-64 always has SSE2; the simulator, the tests and the host
-// benchmark take it).
+// benchmark take it). Two kinds: the colour's three channels stepped (render.hpp's GouraudSpans) and the
+// intensity stepped into a colour ramp (RampSpans, ramp.hpp: one light, one material colour).
 //
 // Conventions
-//   - The same pixels as the rasterizer's own loop (raster.hpp's draw_span) storing through render.hpp's
-//     GouraudSpans, bit for bit (test_raster compares the two on random spans; the QEMU checksums, which run
-//     the assembly, equal the host's): the depth is acc0 >> 14 as 16 bits, drawn when below the stored one,
-//     the colour ((acc1 >> 22) << 11) | ((acc2 >> 22) << 5) | (acc3 >> 22), little-endian.
+//   - The same pixels as the scalar loops they stand for, bit for bit (test_raster compares each with its
+//     loop on random spans; the QEMU checksums, which run the assembly, equal the host's): the depth is
+//     acc0 >> 14 as 16 bits, drawn when below the stored one; the colour ((acc1 >> 22) << 11) |
+//     ((acc2 >> 22) << 5) | (acc3 >> 22), little-endian, or the ramp's entry acc1 >> Shift.
 //   - Lanes of 32-bit accumulators (pixel i of a group: acc + i·step, modulo 2^32), two vectors of four per
 //     plane. SSE2 compares and packs 16-bit values as signed only: depths and colours are biased by 0x8000
 //     (the depth accumulator is below 2^30, so its 16-bit depth and every colour fit), which keeps unsigned
 //     order and packs exactly.
-//   - Every lane is written back, an undrawn pixel and depth with what they held: only pixels of the span
-//     are touched. A span's last pixels are the group ending at its last pixel, overlapping the one before it
-//     (done twice, a pixel gives the same result: drawn, it holds its own depth, which is not below itself);
-//     spans of four to seven pixels take two such groups of four, shorter ones the scalar loop.
+//   - Every lane is written back, an undrawn pixel and depth with what they held. Three channels: only
+//     pixels of the span are touched; a span's last pixels are the group ending at its last pixel,
+//     overlapping the one before it (done twice, a pixel gives the same result: drawn, it holds its own
+//     depth, which is not below itself); spans of four to seven pixels take two such groups of four, shorter
+//     ones the scalar loop. A ramp: one group per eight pixels from the span's first, its lanes past the span
+//     masked off (read and written back unchanged, within the row: a span without that room takes the scalar
+//     loop), so that a span of any length up to eight is one group and no mispredicted loop exit (on the
+//     standard scene's spans of about eight pixels the exits cost more than the instructions).
 //   - Cost per group of eight: eight additions, two 16-byte loads and stores, the depth compare and two
-//     blends, the colours' shifts and packs (about 45 x86-64 instructions); per span the lanes' starts (the
-//     steps' vectors are formed once per chunk of rows: Sse2Steps). .ci/bench gives the frame's exact count.
+//     blends, the colours' shifts and packs (about 45 x86-64 instructions; a ramp's eight entries read one
+//     by one, about 50); per span the lanes' starts (the steps' vectors are formed once per chunk of rows:
+//     Sse2Steps). .ci/bench gives the frame's exact count.
 //   - Compiled where the compiler defines __SSE2__ (GLINT_SPAN_SSE2); nothing here elsewhere.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #if defined(__SSE2__)
@@ -29,13 +36,14 @@
 
 namespace glint::detail {
 
-// The steps of a triangle's four planes (depth, red, green, blue) as SSE2 vectors, formed once per chunk of
-// rows: per lane i the offset i·step, and 4·step and 8·step per group.
+// The steps of a triangle's K planes (Gouraud's depth, red, green, blue; a ramp's depth and intensity) as
+// SSE2 vectors, formed once per chunk of rows: per lane i the offset i·step, and 4·step and 8·step per group.
+template <std::size_t K>
 struct Sse2Steps {
-    __m128i ramp[4], by4[4], by8[4];
-    std::uint32_t step[4];
-    explicit Sse2Steps(const std::uint32_t (&s)[4]) {
-        for (int k = 0; k < 4; ++k) {
+    __m128i ramp[K], by4[K], by8[K];
+    std::uint32_t step[K];
+    explicit Sse2Steps(const std::uint32_t (&s)[K]) {
+        for (std::size_t k = 0; k < K; ++k) {
             step[k] = s[k];
             ramp[k] = _mm_set_epi32(static_cast<int>(3 * s[k]), static_cast<int>(2 * s[k]), static_cast<int>(s[k]), 0);
             by4[k] = _mm_set1_epi32(static_cast<int>(4 * s[k]));
@@ -46,7 +54,7 @@ struct Sse2Steps {
 
 // Pixels [0, n) from z (depth, 2 bytes each) and pixel (2 bytes each), n > 0, from the values acc (depth, red,
 // green, blue) at pixel 0.
-[[gnu::always_inline]] inline void gouraud_span_rgb565_sse2(std::uint16_t* z, std::uint8_t* pixel, int n, const std::uint32_t (&acc)[4], const Sse2Steps& st) {
+[[gnu::always_inline]] inline void gouraud_span_rgb565_sse2(std::uint16_t* z, std::uint8_t* pixel, int n, const std::uint32_t (&acc)[4], const Sse2Steps<4>& st) {
     if (n < 4) {
         std::uint32_t a[4] = {acc[0], acc[1], acc[2], acc[3]};
         for (int i = 0; i < n; ++i) {
@@ -146,7 +154,7 @@ inline void gouraud_span_rgb565_sse2(std::uint16_t* z, std::uint8_t* pixel, int 
 // and bytes.
 inline void gouraud_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride, int n, const std::int32_t (*spans)[2],
                                      const std::uint32_t (&at)[4], const std::uint32_t (&dx)[4], const std::uint32_t (&dy)[4], std::uint32_t col) {
-    const Sse2Steps steps(dx);
+    const Sse2Steps<4> steps(dx);
     std::uint32_t a[4] = {at[0], at[1], at[2], at[3]};
     for (int i = 0; i < n; ++i, z += z_stride, pixel += pixel_stride) {
         const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
@@ -156,6 +164,76 @@ inline void gouraud_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_
             gouraud_span_rgb565_sse2(z + c0, pixel + 2 * c0, c1 - c0, start, steps);
         }
         for (int k = 0; k < 4; ++k) a[k] += dy[k];
+    }
+}
+
+// Pixels [0, n) of a span, n > 0, through a colour ramp (ramp.hpp's RGB565 entries, two bytes each: entry
+// acc[1] >> Shift of ramp, last its final entry) behind the depth test (acc[0] >> 14), with room for whole
+// groups of eight from pixel 0 in its row (8·ceil(n / 8) pixels). One group per eight pixels, whatever n
+// is: a short span costs no mispredicted loop exit. A group's lanes past the span are read and written back
+// as they were, and their entries are clamped to the ramp (the intensity extrapolated past the triangle).
+template <int Shift>
+[[gnu::always_inline]] inline void ramp_span_rgb565_sse2(std::uint16_t* z, std::uint8_t* pixel, int n, const std::uint32_t (&acc)[2], const Sse2Steps<2>& st,
+                                                         const std::uint8_t* ramp, int last) {
+    const __m128i bias32 = _mm_set1_epi32(0x8000), bias16 = _mm_set1_epi16(static_cast<short>(0x8000));
+    const __m128i lane = _mm_set_epi16(7, 6, 5, 4, 3, 2, 1, 0), top = _mm_set1_epi16(static_cast<short>(last));
+    __m128i zl = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(acc[0])), st.ramp[0]), zh = _mm_add_epi32(zl, st.by4[0]);
+    __m128i tl = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(acc[1])), st.ramp[1]), th = _mm_add_epi32(tl, st.by4[1]);
+    auto entry = [&](int lane_value) {  // (unsigned: the entry's offset needs no sign extension)
+        std::uint16_t v;
+        __builtin_memcpy(&v, ramp + 2 * std::size_t{static_cast<unsigned>(lane_value)}, 2);
+        return static_cast<int>(v);
+    };
+    for (int i = 0;; i += 8) {
+        const __m128i zn = _mm_packs_epi32(_mm_sub_epi32(_mm_srli_epi32(zl, 14), bias32), _mm_sub_epi32(_mm_srli_epi32(zh, 14), bias32));
+        auto* zp = reinterpret_cast<__m128i*>(z + i);
+        auto* pp = reinterpret_cast<__m128i*>(pixel + 2 * i);
+        const __m128i zs = _mm_loadu_si128(zp);
+        const __m128i draw = _mm_and_si128(_mm_cmplt_epi16(zn, _mm_xor_si128(zs, bias16)), _mm_cmpgt_epi16(_mm_set1_epi16(static_cast<short>(n - i)), lane));
+        _mm_storeu_si128(zp, _mm_or_si128(_mm_and_si128(draw, _mm_xor_si128(zn, bias16)), _mm_andnot_si128(draw, zs)));
+        // Entries below 2^13 (a 32-bit intensity >> 19 at least): exact through the signed pack.
+        const __m128i e = _mm_min_epi16(_mm_packs_epi32(_mm_srli_epi32(tl, Shift), _mm_srli_epi32(th, Shift)), top);
+        __m128i c = _mm_cvtsi32_si128(entry(_mm_extract_epi16(e, 0)));
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 1)), 1);
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 2)), 2);
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 3)), 3);
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 4)), 4);
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 5)), 5);
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 6)), 6);
+        c = _mm_insert_epi16(c, entry(_mm_extract_epi16(e, 7)), 7);
+        _mm_storeu_si128(pp, _mm_or_si128(_mm_and_si128(draw, c), _mm_andnot_si128(draw, _mm_loadu_si128(pp))));
+        if (n - i <= 8) return;
+        zl = _mm_add_epi32(zl, st.by8[0]);
+        zh = _mm_add_epi32(zh, st.by8[0]);
+        tl = _mm_add_epi32(tl, st.by8[1]);
+        th = _mm_add_epi32(th, st.by8[1]);
+    }
+}
+
+// Rows [0, n) of a chunk through a ramp (render.hpp's RampSpans, its rows hook): spans[i] = {c0, c1}, za and
+// ta the depth and intensity at column 0 of row 0, dx and dy their steps per column and per row; z and pixel
+// at column 0 of row 0, their strides in elements and bytes, room pixels in each row. A span without room
+// for its groups (at a row's right end) takes the scalar loop.
+template <int Shift>
+inline void ramp_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride, int room, int n, const std::int32_t (*spans)[2],
+                                  std::uint32_t za, std::uint32_t ta, const std::uint32_t (&dx)[2], const std::uint32_t (&dy)[2], const std::uint8_t* ramp,
+                                  int last) {
+    const Sse2Steps<2> steps(dx);
+    for (int i = 0; i < n; ++i, za += dy[0], ta += dy[1], z += z_stride, pixel += pixel_stride) {
+        const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
+        if (c0 >= c1) continue;
+        std::uint32_t zs = za + static_cast<std::uint32_t>(c0) * dx[0], ts = ta + static_cast<std::uint32_t>(c0) * dx[1];
+        if (c0 + ((c1 - c0 + 7) & ~7) <= room) {
+            ramp_span_rgb565_sse2<Shift>(z + c0, pixel + 2 * c0, c1 - c0, {zs, ts}, steps, ramp, last);
+            continue;
+        }
+        for (int c = c0; c < c1; ++c, zs += dx[0], ts += dx[1]) {
+            const auto z16 = static_cast<std::uint16_t>(zs >> 14);
+            if (z16 < z[c]) {
+                z[c] = z16;
+                __builtin_memcpy(pixel + 2 * c, ramp + 2 * std::size_t{ts >> Shift}, 2);
+            }
+        }
     }
 }
 
