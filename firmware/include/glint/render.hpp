@@ -238,6 +238,15 @@ template <typename Format>
     for (std::size_t i = 0; i < static_cast<std::size_t>(Format::bytes); ++i) p[i] = c[i];
 }
 
+// Flat shading behind the depth test through RampSpans (a ramp of one entry) where its rows are walked with
+// SSE2: on the host benchmark's standard scene faster than a call per pixel; on Cortex-M3 not (tests/mcu
+// bench_flat counts 7 % more instructions through the ramp's assembly than by the call per pixel).
+#if defined(GLINT_SPAN_SSE2)
+inline constexpr bool flat_as_ramp = true;
+#else
+inline constexpr bool flat_as_ramp = false;
+#endif
+
 // Gouraud's pixels through a colour ramp (ramp.hpp): the stepped intensity's entry, copied. With the depth
 // test the shading stage walks a chunk's rows itself (raster.hpp's rows hook): two accumulators, a shift and
 // a copy per pixel; RGB565 on Cortex-M by the assembly (detail/span_asm.hpp), on x86-64 eight pixels at a
@@ -268,13 +277,12 @@ struct RampSpans {
 #endif
         if constexpr (Depth) {
             const std::uint32_t dz = dx[0], dt = dx[1];
-            const std::uint8_t* const entries = ramp;  // a local: the pixels' byte stores could alias the member
             std::uint32_t za = at[0] - col * dz, ta = at[1] - col * dt;  // at column 0
 #if defined(GLINT_SPAN_SSE2)
             if constexpr (std::is_same_v<Format, Rgb565>) {
                 if (!std::is_constant_evaluated()) {
                     detail::ramp_rows_rgb565_sse2<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, frame.width < z_stride ? frame.width : z_stride,
-                                                                       n, spans, za, ta, dx, dy, entries, ramp_entries<Format> - 1);
+                                                                       n, spans, za, ta, dx, dy, ramp, ramp_entries<Format> - 1);
                     return true;
                 }
             }
@@ -288,7 +296,7 @@ struct RampSpans {
                     const auto z16 = static_cast<std::uint16_t>(zs >> step_bits);
                     if (z16 < z[c]) {
                         z[c] = z16;
-                        copy_entry<Format>(p + c * Format::bytes, entries, ts >> ramp_shift<Format>);
+                        put(p + c * Format::bytes, ts);
                     }
                 }
             }
@@ -763,10 +771,17 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     std::uint8_t b[Format::bytes];
                 } px{};
                 Format::store(px.b, flat_colour);
-                rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, px](const Fragment& fr) {
-                    std::uint8_t* p = frame.at(fr.x, fr.y - band);
-                    for (std::size_t i = 0; i < sizeof px.b; ++i) p[i] = px.b[i];
-                });
+                if constexpr (F.depth_test && detail::flat_as_ramp) {
+                    // Behind the depth test as a ramp of one entry (an intensity of 0 everywhere): the ramp's
+                    // walk of whole rows (RampSpans), not a call per pixel.
+                    constexpr std::int32_t none[1][3] = {{0, 0, 0}};
+                    rasterize<1, false, F.wide_triangles, true>(sv, none, window, depth, detail::RampSpans<Format, true>{target.frame, band, px.b});
+                } else {
+                    rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, px](const Fragment& fr) {
+                        std::uint8_t* p = frame.at(fr.x, fr.y - band);
+                        for (std::size_t i = 0; i < sizeof px.b; ++i) p[i] = px.b[i];
+                    });
+                }
                 return;
             }
         }
