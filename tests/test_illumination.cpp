@@ -254,7 +254,8 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
     int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0;
     const int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
-    double worst_ndl = 0, worst_coarse = 0, worst_refined = 0;
+    double worst_ndl = 0, worst_coarse = 0, worst_refined = 0, worst_series = 0;
+    int near_unit = 0;
     for (int t = 0; t < 40000; ++t) {
         double l[3];
         unit(l);
@@ -324,17 +325,83 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                 worst_coarse = std::max(worst_coarse, std::fabs(coarse / double(1 << 27) - cos_nl));
                 const std::uint32_t fine = detail::DirectionalPhong<1>::refine_ndl(nn_i, a_i, hc, rc);
                 worst_refined = std::max(worst_refined, std::fabs(fine / double(1 << 27) - cos_nl));
+                // In a triangle near unit length (RunSteps::unit): the coarse root from the series.
+                if (std::fabs(nn / std::ldexp(1.0, 60) - 1) <= 1.0 / 16) {
+                    ++near_unit;
+                    int hu = 0;
+                    std::uint32_t ru = 0;
+                    const std::uint32_t series = detail::DirectionalPhong<1>::run_ndl<true, true>(nn_i, a_i, hu, ru);
+                    worst_series = std::max(worst_series, std::fabs(series / double(1 << 27) - cos_nl));
+                    const std::uint32_t fine_u = detail::DirectionalPhong<1>::refine_ndl(nn_i, a_i, hu, ru);
+                    worst_refined = std::max(worst_refined, std::fabs(fine_u / double(1 << 27) - cos_nl));
+                }
             }
         }
     }
     std::printf("Phong runs: %d pixels (%d with a highlight, %d lit, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
-                "for n = 1 / 32 / 1000; N·L within %.2e (coarse: %.2e, refined: %.2e)\n",
-                pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl, worst_coarse, worst_refined);
+                "for n = 1 / 32 / 1000; N·L within %.2e (coarse: %.2e, by the series at %d pixels near unit length: %.2e, refined: %.2e)\n",
+                pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl, worst_coarse, near_unit, worst_series, worst_refined);
     EXPECT_GT(highlights, 20000);
     EXPECT_GT(diffuse, 100000);
+    EXPECT_GT(near_unit, 20000);
     EXPECT_LE(worst_ndl, std::ldexp(1.0, -20));
     EXPECT_LE(worst_refined, std::ldexp(1.0, -20));
     EXPECT_LE(worst_coarse, std::ldexp(1.0, -17));  // a 128th of a ramp entry (RGB565: 2^-10 wide)
+    EXPECT_LE(worst_series, std::ldexp(1.0, -17));
+}
+
+// DirectionalPhong::near_unit: a triangle it passes keeps every pixel's |n|² within 1/16 of 1, the range of
+// run_ndl's series. Over random corner normals (unit normals turned by up to 30 degrees, lengths 0.9 to 1.1,
+// as q2_30), at random convex combinations: |x|² (double) within [15/16, 17/16]. Prints how many triangles
+// it passes (some must, and some must not).
+TEST(Illumination, NearUnitTrianglesKeepTheSeriesInRange) {
+    std::mt19937 rng(43);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    int passed = 0, rejected = 0;
+    double least = 2, most = 0;
+    for (int t = 0; t < 20000; ++t) {
+        double c[3];
+        random_unit(rng, c);
+        const double spread = uni(0, 0.5), stretch = uni(0, 0.1);
+        std::int32_t n[3][3];
+        double d[3][3];
+        for (int k = 0; k < 3; ++k) {
+            double v[3];
+            for (int a = 0; a < 3; ++a) v[a] = c[a] + uni(-spread, spread);
+            const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), want = 1 + uni(-stretch, stretch);
+            for (int a = 0; a < 3; ++a) {
+                n[k][a] = static_cast<std::int32_t>(std::lround(v[a] / len * want * (1 << 30)));
+                d[k][a] = n[k][a] / double(1 << 30);
+            }
+        }
+        if (!detail::DirectionalPhong<1>::near_unit(n)) {
+            ++rejected;
+            continue;
+        }
+        ++passed;
+        for (int s = 0; s < 50; ++s) {
+            double w[3] = {uni(0, 1), uni(0, 1), uni(0, 1)};
+            if (s < 3) {  // the corners themselves
+                w[0] = w[1] = w[2] = 0;
+                w[s] = 1;
+            } else if (s == 3) {  // an edge's middle
+                w[0] = w[1] = 1;
+                w[2] = 0;
+            }
+            const double sum = w[0] + w[1] + w[2];
+            double x[3] = {};
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) x[a] += w[k] / sum * d[k][a];
+            const double xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+            least = std::min(least, xx);
+            most = std::max(most, xx);
+            ASSERT_GE(xx, 15.0 / 16) << "triangle " << t;
+            ASSERT_LE(xx, 17.0 / 16) << "triangle " << t;
+        }
+    }
+    std::printf("near_unit: %d of %d triangles passed, their |n|² from %.4f to %.4f\n", passed, passed + rejected, least, most);
+    EXPECT_GT(passed, 2000);
+    EXPECT_GT(rejected, 2000);
 }
 
 // DirectionalPhong::highlight_free: a triangle it passes shows no highlight anywhere. Over random triangles

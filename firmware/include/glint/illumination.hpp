@@ -319,6 +319,7 @@ struct DirectionalPhong {
         std::int32_t a1 = 0, nv2 = 0, lv1 = 0;
         bool view = false;  // the view's coefficients formed (specular, and a highlight can show)
         std::uint32_t lip = 0;  // with view: how fast R·V can grow along a run (growth()); 0: unknown
+        bool unit = false;      // every pixel's |n|² within 1/16 of 1 (near_unit()): a coarse root by series
     };
     // A run's coefficients of 1 and i (those of i², and of i in the linear ones, are its triangle's: st).
     struct Run {
@@ -471,6 +472,20 @@ struct DirectionalPhong {
         lip += (lip >> 12) + 2;  // the roots' errors
         return lip >= (std::uint64_t{1} << 31) ? 1u << 31 : static_cast<std::uint32_t>(lip);
     }
+    // Whether every convex combination x of a triangle's corner normals n[k] (q2_30 raw, |n_k|² < 2^61) has
+    // |x|² within 1/16 of 1, the series' range in run_ndl (the pixels' |n|² are such combinations, as the
+    // planes interpolate them): |x|² lies between the least pairwise product n_j·n_k (j = k included) and
+    // the greatest |n_k|². In 32 bits from the normals' high halves (2^-14 units: each product within 2^-11 of the exact
+    // one, against a margin of 2^-10): a few instructions per triangle, not six 64-bit dot products.
+    static constexpr bool near_unit(const std::int32_t (&n)[3][3]) {
+        std::int32_t h[3][3];
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) h[k][a] = n[k][a] >> 16;  // |h| < 2^14.5: a sum of three products below 2^31
+        auto dot = [&](int j, int k) { return h[j][0] * h[k][0] + h[j][1] * h[k][1] + h[j][2] * h[k][2]; };
+        constexpr std::int32_t lo = (15 << 24) + (1 << 18), hi_ = (17 << 24) - (1 << 18);  // 1 = 2^28
+        auto in = [&](int k) { return dot(k, k) >= lo && dot(k, k) <= hi_; };  // (the pairs include each with itself)
+        return in(0) && in(1) && in(2) && dot(0, 1) >= lo && dot(0, 2) >= lo && dot(1, 2) >= lo;
+    }
     // After a run's lit pixel whose highlight may_show() ruled out (its s = R·V |v| in sv and |v|² in vv): how
     // many of the run's next pixels surely show none either, at most 15: R·V, formed here (as run_power does,
     // but from the coarse root), and r0_margin apart, grows by at most st.lip per pixel. (The margin covers
@@ -486,9 +501,21 @@ struct DirectionalPhong {
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and
     // n·L (a), as at() forms it; h and rn as at() uses them: 1/|n| = rn·2^(h - 31). Coarse: rn from
     // rsqrt31_coarse (N·L within 2^-17, for a pixel read from the ramp); refine_ndl() then makes it fine.
-    template <bool Coarse = false>
+    // Unit (with Coarse, where the triangle's RunSteps say unit): rn from the series 1/sqrt(1 - e) =
+    // 1 + e/2 + 3e²/8 + 5e³/16 + ... at e = 1 - |n|² (|e| <= 1/16: the rest below 2^-17.7, the roundings'
+    // near 2^-28), h = 0; four instructions fewer than the seed and its step on Cortex-M3, and two
+    // 32 x 32 -> 64 products (emulated on ARMv6-M) instead of three.
+    template <bool Coarse = false, bool Unit = false>
     [[gnu::always_inline]] static constexpr std::uint32_t run_ndl(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
         if (a <= 0) return 0;
+        if constexpr (Coarse && Unit) {
+            h = 0;
+            const auto e = static_cast<std::int32_t>((1u << 30) - nn);                            // e · 2^30
+            const auto e2 = static_cast<std::int32_t>(mul_wide(e, e) >> 32);                      // e² · 2^28
+            const auto e3 = static_cast<std::int32_t>(mul_wide(e2, e) >> 32);                     // e³ · 2^26
+            rn = (1u << 31) + static_cast<std::uint32_t>(e + 3 * e2 + 10 * e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
+            return ndl_of(a, 0, rn);
+        }
         // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
         h = (32 - bit_length(nn)) >> 1;
         rn = Coarse ? rsqrt31_coarse(nn << (2 * h)) : rsqrt31(nn << (2 * h));

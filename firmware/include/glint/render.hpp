@@ -338,9 +338,11 @@ struct PhongSpans {
             if (ramp == nullptr) {
                 runs_without_ramp<Test>(p, z, zacc, dz, row, c0, c1);
             } else if (steps->view) {
-                runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
+                if (unit_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
+                else runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
             } else {
-                runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
+                if (unit_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
+                else runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
             }
             return true;
         }
@@ -374,15 +376,18 @@ struct PhongSpans {
     // test rules out) the model's colour, one whose vectors are too short for the run's units pixel_run's (without
     // Spec only for a short |n|², where at() reads nothing of the view: the model then gives the diffuse
     // colour, highlight_free having passed the triangle).
-    template <bool Test, bool Spec, bool Ramp>
+    // A pixel read from a ramp whose entries are 2^-10 wide or wider (RGB565's) takes N·L from the coarse
+    // root (within 2^-17: a 128th of an entry), refined where its highlight is tested; a finer ramp's
+    // entries would come out different too often (test_regression: accuracy against the judge). In a
+    // triangle whose normals stay near unit length (RunSteps::unit) that root comes from a series (Unit).
+    static constexpr bool coarse_root = ramp_bits<Format> <= 10;
+    static constexpr bool unit_root = coarse_root;
+    template <bool Test, bool Spec, bool Ramp, bool Unit = false>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
         const std::uint8_t* const entries = ramp;
         [[maybe_unused]] const std::uint32_t below = model.below;
-        // A pixel read from a ramp whose entries are 2^-10 wide or wider (RGB565's) takes N·L from the coarse
-        // root (within 2^-17: a 128th of an entry), refined where its highlight is tested; a finer ramp's
-        // entries would come out different too often (test_regression: accuracy against the judge).
-        constexpr bool coarse = Ramp && ramp_bits<Format> <= 10;
+        constexpr bool coarse = Ramp && coarse_root;
         // The second differences and the linear steps: the triangle's.
         const typename Model::RunSteps& st = *steps;
         const std::uint32_t ddn = 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
@@ -405,7 +410,7 @@ struct PhongSpans {
                     if (nn < Model::least_nn) return pixel_run(p, run, i, c, row);
                     int h = 0;
                     std::uint32_t rn = 0;
-                    std::uint32_t ndl = Model::template run_ndl<coarse>(nn, static_cast<std::int32_t>(a), h, rn);
+                    std::uint32_t ndl = Model::template run_ndl<coarse, Unit>(nn, static_cast<std::int32_t>(a), h, rn);
                     if constexpr (Spec) {
                         if (static_cast<std::int32_t>(a) > 0 && i >= next) {
                             if constexpr (coarse) ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // the test's and the highlight's: fine
@@ -886,6 +891,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (runs) {
                             const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
                             model.run_steps(steps, gn, gq, !free);
+                            if constexpr (decltype(shade)::unit_root) steps.unit = phong_ramp && model.near_unit(n);
                             if (steps.view) {  // how far a pixel's highlight test rules out the run's next ones
                                 const int read = sp_bits > Planes::frac ? Planes::frac : sp_bits;
                                 for (auto& qk : q)
