@@ -246,7 +246,8 @@ bool reflection(const double (&n_raw)[3], const double (&p_raw)[3], const double
 // at 2^28 to 2^30 per component (as the renderer reads them; 2^25: below the runs' range, the per-pixel
 // model), for n = 1, 32 and 1000 and highlights. Colours within 1, 5 and 12 units of u1_15 (at n = 1000 a
 // 700th of an 8-bit level); diffuse pixels' N·L within 2^-20, and as the walk forms it: from the coarse root
-// (run_ndl<true>, the pixels read from the ramp) within 2^-17, refined (the tested pixels) within 2^-20.
+// (run_ndl<true>, the pixels read from the ramp) within 2^-17, by the series where |n|² is within 1/16 of 1
+// (series_root, in either form) within 2^-17 too, refined (the tested pixels) within 2^-20.
 TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     std::mt19937 rng(23);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -334,6 +335,9 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                     worst_series = std::max(worst_series, std::fabs(series / double(1 << 27) - cos_nl));
                     const std::uint32_t fine_u = detail::DirectionalPhong<1>::refine_ndl(nn_i, a_i, hu, ru);
                     worst_refined = std::max(worst_refined, std::fabs(fine_u / double(1 << 27) - cos_nl));
+                    // The series as ARMv6-M forms it (32-bit products), and as other cores do.
+                    for (const std::uint32_t r : {detail::DirectionalPhong<1>::series_root<true>(nn_i), detail::DirectionalPhong<1>::series_root<false>(nn_i)})
+                        worst_series = std::max(worst_series, std::fabs(detail::DirectionalPhong<1>::ndl_of(a_i, 0, r) / double(1 << 27) - cos_nl));
                 }
             }
         }

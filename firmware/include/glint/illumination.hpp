@@ -501,25 +501,37 @@ struct DirectionalPhong {
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and
     // n·L (a), as at() forms it; h and rn as at() uses them: 1/|n| = rn·2^(h - 31). Coarse: rn from
     // rsqrt31_coarse (N·L within 2^-17, for a pixel read from the ramp); refine_ndl() then makes it fine.
-    // Unit (with Coarse, where the triangle's RunSteps say unit): rn from the series 1/sqrt(1 - e) =
-    // 1 + e/2 + 3e²/8 + 5e³/16 + ... at e = 1 - |n|² (|e| <= 1/16: the rest below 2^-17.7, the roundings'
-    // near 2^-28), h = 0; four instructions fewer than the seed and its step on Cortex-M3, and two
-    // 32 x 32 -> 64 products (emulated on ARMv6-M) instead of three.
+    // Unit (with Coarse, where the triangle's RunSteps say unit): rn from series_root, h = 0.
     template <bool Coarse = false, bool Unit = false>
     [[gnu::always_inline]] static constexpr std::uint32_t run_ndl(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
         if (a <= 0) return 0;
         if constexpr (Coarse && Unit) {
             h = 0;
-            const auto e = static_cast<std::int32_t>((1u << 30) - nn);                            // e · 2^30
-            const auto e2 = static_cast<std::int32_t>(mul_wide(e, e) >> 32);                      // e² · 2^28
-            const auto e3 = static_cast<std::int32_t>(mul_wide(e2, e) >> 32);                     // e³ · 2^26
-            rn = (1u << 31) + static_cast<std::uint32_t>(e + 3 * e2 + 10 * e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
+            rn = series_root(nn);
             return ndl_of(a, 0, rn);
         }
         // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
         h = (32 - bit_length(nn)) >> 1;
         rn = Coarse ? rsqrt31_coarse(nn << (2 * h)) : rsqrt31(nn << (2 * h));
         return ndl_of(a, h, rn);
+    }
+    // 2^31 / sqrt(nn / 2^30) for nn within 1/16 of 2^30, from the series 1/sqrt(1 - e) = 1 + e/2 + 3e²/8 +
+    // 5e³/16 + ... at e = 1 - nn / 2^30 (the rest below 2^-17.7): no table, no Newton step. Its powers in
+    // 64-bit products' high words, or, where those are emulated (ARMv6-M: Narrow), from e's high bits in
+    // 32-bit products (|e >> 11| <= 2^15; their roundings near 2^-23).
+    template <bool Narrow = mul_wide_by_halves>
+    [[gnu::always_inline]] static constexpr std::uint32_t series_root(std::uint32_t nn) {
+        const auto e = static_cast<std::int32_t>((1u << 30) - nn);  // e · 2^30
+        std::int32_t e2 = 0, e3 = 0;                                // e² · 2^28, e³ · 2^26
+        if constexpr (Narrow) {
+            const std::int32_t eh = e >> 11;  // e · 2^19
+            e2 = (eh * eh) >> 10;
+            e3 = ((e2 >> 5) * eh) >> 16;
+        } else {
+            e2 = static_cast<std::int32_t>(mul_wide(e, e) >> 32);
+            e3 = static_cast<std::int32_t>(mul_wide(e2, e) >> 32);
+        }
+        return (1u << 31) + static_cast<std::uint32_t>(e + 3 * e2 + 10 * e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
     }
     [[gnu::always_inline]] static constexpr std::uint32_t ndl_of(std::int32_t a, int h, std::uint32_t rn) {
         const std::uint32_t ndl = (hi(static_cast<std::uint32_t>(a), rn) << h) >> 2;  // cos(N, L), 27 fraction bits
