@@ -257,6 +257,7 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     const int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
     double worst_ndl = 0, worst_coarse = 0, worst_refined = 0, worst_series = 0;
     int near_unit = 0;
+    std::uint32_t most_coarse = 0;  // coarse N·L is not clamped to 1 (2^27)
     for (int t = 0; t < 40000; ++t) {
         double l[3];
         unit(l);
@@ -324,6 +325,7 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                 std::uint32_t rc = 0;
                 const std::uint32_t coarse = detail::DirectionalPhong<1>::run_ndl<true>(nn_i, a_i, hc, rc);
                 worst_coarse = std::max(worst_coarse, std::fabs(coarse / double(1 << 27) - cos_nl));
+                most_coarse = std::max(most_coarse, coarse);
                 const std::uint32_t fine = detail::DirectionalPhong<1>::refine_ndl(nn_i, a_i, hc, rc);
                 worst_refined = std::max(worst_refined, std::fabs(fine / double(1 << 27) - cos_nl));
                 // In a triangle near unit length (RunSteps::unit): the coarse root from the series.
@@ -333,6 +335,7 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
                     std::uint32_t ru = 0;
                     const std::uint32_t series = detail::DirectionalPhong<1>::run_ndl<true, true>(nn_i, a_i, hu, ru);
                     worst_series = std::max(worst_series, std::fabs(series / double(1 << 27) - cos_nl));
+                    most_coarse = std::max(most_coarse, series);
                     const std::uint32_t fine_u = detail::DirectionalPhong<1>::refine_ndl(nn_i, a_i, hu, ru);
                     worst_refined = std::max(worst_refined, std::fabs(fine_u / double(1 << 27) - cos_nl));
                     // The series as ARMv6-M forms it (32-bit products), and as other cores do.
@@ -352,6 +355,38 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     EXPECT_LE(worst_refined, std::ldexp(1.0, -20));
     EXPECT_LE(worst_coarse, std::ldexp(1.0, -17));  // a 128th of a ramp entry (RGB565: 2^-10 wide)
     EXPECT_LE(worst_series, std::ldexp(1.0, -17));
+    EXPECT_LT(most_coarse, (1u << 27) + (1u << 17) - (1u << 11));  // (N·L = 1 itself: the next test)
+}
+
+// Coarse N·L (run_ndl<true>, the ramp's pixels; not clamped to 1) where the normal points at the light, n·L
+// = |n| up to the runs' rounding: over |n|² across the runs' range and, near unit length, by the series in
+// both forms, below 1 + 2^-10 - 2^-16, which a ramp entry of 2^-10 or wider (PhongSpans::entry) rounds to
+// the last entry at most. Prints the largest excess over 1.
+TEST(Illumination, CoarseNdlStaysWithinTheLastRampEntry) {
+    using Model = detail::DirectionalPhong<1>;
+    std::mt19937 rng(47);
+    std::int64_t most = 0;
+    auto check = [&](std::uint32_t ndl) {
+        most = std::max(most, std::int64_t{ndl} - (1 << 27));
+        ASSERT_LT(ndl, (1u << 27) + (1u << 17) - (1u << 11));
+    };
+    for (int t = 0; t < 200000; ++t) {
+        const bool unit = t % 2 == 0;
+        const double x = unit ? 1 + std::uniform_real_distribution<double>(-1.0 / 16, 1.0 / 16)(rng)
+                              : std::ldexp(1.0, -8) * std::pow(2.0, std::uniform_real_distribution<double>(0, 9)(rng));
+        const auto nn = static_cast<std::uint32_t>(std::min(x * std::ldexp(1.0, 30), std::ldexp(1.0, 31) - 1));
+        // n·L = |n| (2^-30 units), give or take the runs' rounding of a few hundred units.
+        const auto a = static_cast<std::int32_t>(std::lround(std::sqrt(double(nn) * std::ldexp(1.0, 30)))) + static_cast<std::int32_t>(rng() % 512);
+        int h = 0;
+        std::uint32_t rn = 0;
+        check(Model::run_ndl<true>(nn, a, h, rn));
+        if (unit) {
+            check(Model::run_ndl<true, true>(nn, a, h, rn));
+            check(Model::ndl_of<false>(a, 0, Model::series_root<true>(nn)));
+        }
+    }
+    std::printf("coarse N·L at most 1 + %lld units of 2^-27 (an entry past the last would begin at 1 + %d)\n", static_cast<long long>(most),
+                (1 << 17) - (1 << 11));
 }
 
 // DirectionalPhong::near_unit: a triangle it passes keeps every pixel's |n|² within 1/16 of 1, the range of

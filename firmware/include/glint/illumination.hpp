@@ -501,19 +501,21 @@ struct DirectionalPhong {
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and
     // n·L (a), as at() forms it; h and rn as at() uses them: 1/|n| = rn·2^(h - 31). Coarse: rn from
     // rsqrt31_coarse (N·L within 2^-17, for a pixel read from the ramp); refine_ndl() then makes it fine.
-    // Unit (with Coarse, where the triangle's RunSteps say unit): rn from series_root, h = 0.
+    // Unit (with Coarse, where the triangle's RunSteps say unit): rn from series_root, h = 0. Coarse N·L is
+    // not clamped to 1: it exceeds 1 by at most its 2^-17 and the runs' 2^-23 (2^10 and 2^4 units), far
+    // inside what a ramp entry of 2^-10 or wider rounds to its last entry (render.hpp, PhongSpans::entry).
     template <bool Coarse = false, bool Unit = false>
     [[gnu::always_inline]] static constexpr std::uint32_t run_ndl(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
         if (a <= 0) return 0;
         if constexpr (Coarse && Unit) {
             h = 0;
             rn = series_root(nn);
-            return ndl_of(a, 0, rn);
+            return ndl_of<false>(a, 0, rn);
         }
         // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
         h = (32 - bit_length(nn)) >> 1;
         rn = Coarse ? rsqrt31_coarse(nn << (2 * h)) : rsqrt31(nn << (2 * h));
-        return ndl_of(a, h, rn);
+        return ndl_of<!Coarse>(a, h, rn);
     }
     // 2^31 / sqrt(nn / 2^30) for nn within 1/16 of 2^30, from the series 1/sqrt(1 - e) = 1 + e/2 + 3e²/8 +
     // 5e³/16 + ... at e = 1 - nn / 2^30 (the rest below 2^-17.7): no table, no Newton step. Its powers in
@@ -533,8 +535,10 @@ struct DirectionalPhong {
         }
         return (1u << 31) + static_cast<std::uint32_t>(e + 3 * e2 + 10 * e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
     }
+    template <bool Clamp = true>
     [[gnu::always_inline]] static constexpr std::uint32_t ndl_of(std::int32_t a, int h, std::uint32_t rn) {
         const std::uint32_t ndl = (hi(static_cast<std::uint32_t>(a), rn) << h) >> 2;  // cos(N, L), 27 fraction bits
+        if constexpr (!Clamp) return ndl;
         return ndl > (1u << 27) ? 1u << 27 : ndl;
     }
     // A lit pixel's N·L from run_ndl<true>'s h and rn, with rn one Newton step finer (within 2^-29).

@@ -407,7 +407,8 @@ struct PhongSpans {
                         ++z;
                         if (behind) return;
                     }
-                    if (nn < Model::least_nn) return pixel_run(p, run, i, c, row);
+                    // (Near unit length every |n|² is far above the least: no test.)
+                    if (!Unit && nn < Model::least_nn) return pixel_run(p, run, i, c, row);
                     int h = 0;
                     std::uint32_t rn = 0;
                     std::uint32_t ndl = Model::template run_ndl<coarse, Unit>(nn, static_cast<std::int32_t>(a), h, rn);
@@ -457,9 +458,10 @@ struct PhongSpans {
     [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
         Format::store(p, model(n, q));
     }
-    // The ramp entry of N·L (27 fraction bits, at most 1): that of the stepped u1_15 value (ndl · 4, with half
-    // a unit), ((ndl << 2) + 2^(step_bits - 1)) >> ramp_shift, with the shift by two taken out (one
-    // instruction less per pixel).
+    // The ramp entry of N·L (27 fraction bits): that of the stepped u1_15 value (ndl · 4, with half a unit),
+    // ((ndl << 2) + 2^(step_bits - 1)) >> ramp_shift, with the shift by two taken out (one instruction less
+    // per pixel). Coarse N·L (run_ndl) may exceed 1 by up to 2^11 units; below 1 + 2^-10 - 2^-16 it still
+    // rounds to the last entry at most.
     static constexpr std::uint32_t entry(std::uint32_t ndl) { return (ndl + (1u << (step_bits - 3))) >> (ramp_shift<Format> - 2); }
     [[gnu::noinline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
