@@ -397,8 +397,10 @@ struct PhongSpans {
             start_run(run, c, row);
             std::uint32_t nn = run.nn[0], dn = run.nn[1] + st.nn2, a = static_cast<std::uint32_t>(run.a);
             [[maybe_unused]] std::uint32_t next = 0;  // Spec: the run's next pixel to be tested (run_skip)
-            for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(len); ++i, p += Format::bytes) {
+            const auto count = static_cast<std::uint32_t>(len);
+            for (std::uint32_t left = count; left != 0; --left, p += Format::bytes) {
                 [&]() __attribute__((always_inline)) {
+                    const std::uint32_t i = count - left;  // (counting down: no bound to hold for the compare)
                     if constexpr (Test) {
                         const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
                         zacc += dz;
