@@ -475,8 +475,8 @@ struct DirectionalPhong {
     // Whether every convex combination x of a triangle's corner normals n[k] (q2_30 raw, |n_k|² < 2^61) has
     // |x|² within 1/16 of 1, the series' range in run_ndl (the pixels' |n|² are such combinations, as the
     // planes interpolate them): |x|² lies between the least pairwise product n_j·n_k (j = k included) and
-    // the greatest |n_k|². In 32 bits from the normals' high halves (2^-14 units: each product within 2^-11 of the exact
-    // one, against a margin of 2^-10): a few instructions per triangle, not six 64-bit dot products.
+    // the greatest |n_k|². In 32 bits from the normals' high halves (2^-14 units: each product within 2^-11
+    // of the exact one, against a margin of 2^-10): a few instructions per triangle, not six dot64.
     static constexpr bool near_unit(const std::int32_t (&n)[3][3]) {
         std::int32_t h[3][3];
         for (int k = 0; k < 3; ++k)
@@ -523,17 +523,19 @@ struct DirectionalPhong {
     // 32-bit products (|e >> 11| <= 2^15; their roundings near 2^-23).
     template <bool Narrow = mul_wide_by_halves>
     [[gnu::always_inline]] static constexpr std::uint32_t series_root(std::uint32_t nn) {
+        // (Products and sums modulo 2^32: no overflow to fear where an nn lay outside the range.)
+        auto u = [](std::int32_t x) { return static_cast<std::uint32_t>(x); };
         const auto e = static_cast<std::int32_t>((1u << 30) - nn);  // e · 2^30
         std::int32_t e2 = 0, e3 = 0;                                // e² · 2^28, e³ · 2^26
         if constexpr (Narrow) {
             const std::int32_t eh = e >> 11;  // e · 2^19
-            e2 = (eh * eh) >> 10;
-            e3 = ((e2 >> 5) * eh) >> 16;
+            e2 = static_cast<std::int32_t>((u(eh) * u(eh)) >> 10);
+            e3 = static_cast<std::int32_t>(u(e2 >> 5) * u(eh)) >> 16;
         } else {
             e2 = static_cast<std::int32_t>(mul_wide(e, e) >> 32);
             e3 = static_cast<std::int32_t>(mul_wide(e2, e) >> 32);
         }
-        return (1u << 31) + static_cast<std::uint32_t>(e + 3 * e2 + 10 * e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
+        return (1u << 31) + u(e) + 3 * u(e2) + 10 * u(e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
     }
     template <bool Clamp = true>
     [[gnu::always_inline]] static constexpr std::uint32_t ndl_of(std::int32_t a, int h, std::uint32_t rn) {

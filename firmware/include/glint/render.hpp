@@ -240,7 +240,7 @@ template <typename Format>
 
 // Flat shading behind the depth test through RampSpans (a ramp of one entry) where its rows are walked with
 // SSE2: on the host benchmark's standard scene faster than a call per pixel; on Cortex-M3 not (tests/mcu
-// bench_flat counts 7 % more instructions through the ramp's assembly than by the call per pixel).
+// bench_flat counts more instructions through the ramp's assembly than by the call per pixel).
 #if defined(GLINT_SPAN_SSE2)
 inline constexpr bool flat_as_ramp = true;
 #else
@@ -338,10 +338,10 @@ struct PhongSpans {
             if (ramp == nullptr) {
                 runs_without_ramp<Test>(p, z, zacc, dz, row, c0, c1);
             } else if (steps->view) {
-                if (unit_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
+                if (coarse_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
                 else runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
             } else {
-                if (unit_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
+                if (coarse_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
                 else runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
             }
             return true;
@@ -381,7 +381,6 @@ struct PhongSpans {
     // entries would come out different too often (test_regression: accuracy against the judge). In a
     // triangle whose normals stay near unit length (RunSteps::unit) that root comes from a series (Unit).
     static constexpr bool coarse_root = ramp_bits<Format> <= 10;
-    static constexpr bool unit_root = coarse_root;
     template <bool Test, bool Spec, bool Ramp, bool Unit = false>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
@@ -895,7 +894,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (runs) {
                             const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
                             model.run_steps(steps, gn, gq, !free);
-                            if constexpr (decltype(shade)::unit_root) steps.unit = phong_ramp && model.near_unit(n);
+                            if constexpr (decltype(shade)::coarse_root) steps.unit = phong_ramp && model.near_unit(n);
                             if (steps.view) {  // how far a pixel's highlight test rules out the run's next ones
                                 const int read = sp_bits > Planes::frac ? Planes::frac : sp_bits;
                                 for (auto& qk : q)
