@@ -278,11 +278,21 @@ struct RampSpans {
         if constexpr (Depth) {
             const std::uint32_t dz = dx[0], dt = dx[1];
             std::uint32_t za = at[0] - col * dz, ta = at[1] - col * dt;  // at column 0
+            // A span's pixels [c0, c1) one at a time, z and p at column 0 of its row.
+            auto pixels = [&](std::uint16_t* zr, std::uint8_t* p, int c0, int c1, std::uint32_t zs, std::uint32_t ts) __attribute__((always_inline)) {
+                for (int c = c0; c < c1; ++c, zs += dz, ts += dt) {
+                    const auto z16 = static_cast<std::uint16_t>(zs >> step_bits);
+                    if (z16 < zr[c]) {
+                        zr[c] = z16;
+                        put(p + c * Format::bytes, ts);
+                    }
+                }
+            };
 #if defined(GLINT_SPAN_SSE2)
             if constexpr (std::is_same_v<Format, Rgb565>) {
                 if (!std::is_constant_evaluated()) {
                     detail::ramp_rows_rgb565_sse2<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, frame.width < z_stride ? frame.width : z_stride,
-                                                                       n, spans, za, ta, dx, dy, ramp, ramp_entries<Format> - 1);
+                                                                       n, spans, za, ta, dx, dy, ramp, ramp_entries<Format> - 1, pixels);
                     return true;
                 }
             }
@@ -290,15 +300,7 @@ struct RampSpans {
             for (int i = 0; i < n; ++i, za += dy[0], ta += dy[1], z += z_stride) {
                 const int c0 = spans[i][0], c1 = spans[i][1];
                 if (c0 >= c1) continue;
-                std::uint8_t* p = frame.at(0, row + i - band);
-                std::uint32_t zs = za + static_cast<std::uint32_t>(c0) * dz, ts = ta + static_cast<std::uint32_t>(c0) * dt;
-                for (int c = c0; c < c1; ++c, zs += dz, ts += dt) {
-                    const auto z16 = static_cast<std::uint16_t>(zs >> step_bits);
-                    if (z16 < z[c]) {
-                        z[c] = z16;
-                        put(p + c * Format::bytes, ts);
-                    }
-                }
+                pixels(z, frame.at(0, row + i - band), c0, c1, za + static_cast<std::uint32_t>(c0) * dz, ta + static_cast<std::uint32_t>(c0) * dt);
             }
             return true;
         }

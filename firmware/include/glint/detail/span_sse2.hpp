@@ -18,8 +18,8 @@
 //     depth, which is not below itself); spans of four to seven pixels take two such groups of four, shorter
 //     ones the scalar loop. A ramp: one group per eight pixels from the span's first, its lanes past the span
 //     masked off (read and written back unchanged, within the row: a span without that room takes the scalar
-//     loop), so that a span of any length up to eight is one group and no mispredicted loop exit (on the
-//     standard scene's spans of about eight pixels the exits cost more than the instructions).
+//     loop), so that a span of any length up to eight is one group: no loop exit that depends on the
+//     span's length for a predictor to miss.
 //   - Cost per group of eight: eight additions, two 16-byte loads and stores, the depth compare and two
 //     blends, the colours' shifts and packs (about 45 x86-64 instructions; a ramp's eight entries read one
 //     by one, about 50); per span the lanes' starts (the steps' vectors are formed once per chunk of rows:
@@ -213,27 +213,19 @@ template <int Shift>
 // Rows [0, n) of a chunk through a ramp (render.hpp's RampSpans, its rows hook): spans[i] = {c0, c1}, za and
 // ta the depth and intensity at column 0 of row 0, dx and dy their steps per column and per row; z and pixel
 // at column 0 of row 0, their strides in elements and bytes, room pixels in each row. A span without room
-// for its groups (at a row's right end) takes the scalar loop.
-template <int Shift>
+// for its groups (at a row's right end) goes to scalar(z, pixel, c0, c1, depth, intensity) of its row: the
+// caller's own loop, a pixel at a time.
+template <int Shift, typename Scalar>
 inline void ramp_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride, int room, int n, const std::int32_t (*spans)[2],
                                   std::uint32_t za, std::uint32_t ta, const std::uint32_t (&dx)[2], const std::uint32_t (&dy)[2], const std::uint8_t* ramp,
-                                  int last) {
+                                  int last, Scalar&& scalar) {
     const Sse2Steps<2> steps(dx);
     for (int i = 0; i < n; ++i, za += dy[0], ta += dy[1], z += z_stride, pixel += pixel_stride) {
         const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
         if (c0 >= c1) continue;
-        std::uint32_t zs = za + static_cast<std::uint32_t>(c0) * dx[0], ts = ta + static_cast<std::uint32_t>(c0) * dx[1];
-        if (c0 + ((c1 - c0 + 7) & ~7) <= room) {
-            ramp_span_rgb565_sse2<Shift>(z + c0, pixel + 2 * c0, c1 - c0, {zs, ts}, steps, ramp, last);
-            continue;
-        }
-        for (int c = c0; c < c1; ++c, zs += dx[0], ts += dx[1]) {
-            const auto z16 = static_cast<std::uint16_t>(zs >> 14);
-            if (z16 < z[c]) {
-                z[c] = z16;
-                __builtin_memcpy(pixel + 2 * c, ramp + 2 * std::size_t{ts >> Shift}, 2);
-            }
-        }
+        const std::uint32_t zs = za + static_cast<std::uint32_t>(c0) * dx[0], ts = ta + static_cast<std::uint32_t>(c0) * dx[1];
+        if (c0 + ((c1 - c0 + 7) & ~7) <= room) ramp_span_rgb565_sse2<Shift>(z + c0, pixel + 2 * c0, c1 - c0, {zs, ts}, steps, ramp, last);
+        else scalar(z, pixel, c0, c1, zs, ts);
     }
 }
 
