@@ -269,6 +269,7 @@ struct AttributePlanes {
         // The edges' components times the area's sign (once, not per attribute).
         const std::int64_t dx10 = sign * (std::int64_t{v[1].x} - v[0].x), dy10 = sign * (std::int64_t{v[1].y} - v[0].y);
         const std::int64_t dx20 = sign * (std::int64_t{v[2].x} - v[0].x), dy20 = sign * (std::int64_t{v[2].y} - v[0].y);
+#pragma GCC unroll 8
         for (std::size_t k = 0; k < count; ++k) {
             const std::int64_t d1 = std::int64_t{values[k][1]} - values[k][0], d2 = std::int64_t{values[k][2]} - values[k][0];
             // Per sub-pixel: the weights' gradients (twice the sub-triangle areas over twice the triangle's).
@@ -276,16 +277,18 @@ struct AttributePlanes {
             const auto ux = static_cast<std::uint64_t>(sx), uy = static_cast<std::uint64_t>(sy);
             const int shift = shifts[k];
             // At pixel (0, 0)'s centre (8, 8), from vertex 0; the bias rounds the value read.
-            const std::uint64_t b = (static_cast<std::uint64_t>(std::int64_t{values[k][0]}) << frac) + (shift > 0 ? std::uint64_t{1} << (shift - 1) : 0) +
+            const std::uint32_t half = shift > 0 ? std::uint32_t{1} << (shift - 1) : 0;
+            const std::uint64_t b = (static_cast<std::uint64_t>(std::int64_t{values[k][0]}) << frac) + half +
                                     ux * static_cast<std::uint64_t>(8 - std::int64_t{v[0].x}) + uy * static_cast<std::uint64_t>(8 - std::int64_t{v[0].y});
-            // Modulo 2^32, as the values read: those inside the triangle are in range.
-            step[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(round_shift(static_cast<std::int64_t>(ux << 4), shift))));
+            // Modulo 2^32, as the values read: those inside the triangle are in range (bits_from: the low word
+            // of the rounded shift, whatever the sign).
+            step[k] = static_cast<std::int32_t>(bits_from((ux << 4) + half, shift));
+            step_y[k] = static_cast<std::int32_t>(bits_from((uy << 4) + half, shift));
             // Scaled by 2^(read_shift - shift), modulo 2^64: bits shift.. of the sum become bits 16.. .
             const int up = read_shift - shift;
-            base[k] = b << up;
-            gx[k] = ux << (4 + up);
-            gy[k] = uy << (4 + up);
-            step_y[k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(round_shift(static_cast<std::int64_t>(uy << 4), shift))));
+            base[k] = shift_left(b, up);
+            gx[k] = shift_left(ux, 4 + up);
+            gy[k] = shift_left(uy, 4 + up);
         }
         ox = box.minx < 0 ? 0 : box.minx >> 4;  // (pixels drawn are on the screen: right of and below it)
         oy = box.miny < 0 ? 0 : box.miny >> 4;

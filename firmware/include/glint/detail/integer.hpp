@@ -134,6 +134,23 @@ constexpr W round_shift(W v, int s) {
     return s <= 0 ? v : static_cast<W>((v + (static_cast<W>(1) << (s - 1))) >> s);
 }
 
+// x · 2^s modulo 2^64 and bits s to s + 31 of x (x >> s modulo 2^32), s in [0, 31]. On Cortex-M3 a 64-bit
+// shift by a variable is a branchy sequence of about eight instructions: there the product by 2^s (a shift,
+// UMULL, MLA) and the halves shifted by less than 32. Elsewhere the shift: one instruction on a 64-bit core,
+// and on ARMv6-M fewer instructions in bench_phong than either form (a 64-bit product is a library call).
+constexpr std::uint64_t shift_left(std::uint64_t x, int s) {
+    if constexpr (sizeof(void*) >= 8 || mul_wide_by_halves) return x << s;
+    else return x * (std::uint32_t{1} << s);
+}
+constexpr std::uint32_t bits_from(std::uint64_t x, int s) {
+    if constexpr (sizeof(void*) >= 8 || mul_wide_by_halves) {
+        return static_cast<std::uint32_t>(x >> s);
+    } else {
+        const auto lo = static_cast<std::uint32_t>(x), hi = static_cast<std::uint32_t>(x >> 32);
+        return s == 0 ? lo : (lo >> s) | (hi << (32 - s));
+    }
+}
+
 // Number of significant bits of v (0 for 0). By binary search where the core has no CLZ (ARMv6-M: the builtin
 // would become a call to __clzsi2): a few shifts and compares.
 template <typename U>
