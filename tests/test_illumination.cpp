@@ -8,6 +8,7 @@
 #include <random>
 
 #include "glint/illumination.hpp"
+#include "glint/raster.hpp"
 #include "glint_sim/accuracy.hpp"
 #include "glint_sim/quantize.hpp"
 #include "support/report.hpp"
@@ -387,6 +388,89 @@ TEST(Illumination, CoarseNdlStaysWithinTheLastRampEntry) {
     }
     std::printf("coarse N·L at most 1 + %lld units of 2^-27 (an entry past the last would begin at 1 + %d)\n", static_cast<long long>(most),
                 (1 << 17) - (1 << 11));
+}
+
+// DirectionalPhong::lit: in a triangle it passes, every pixel's n·L as the runs form it (the planes' values at
+// the run's first pixel, start_run, then a1 per pixel) is positive, so the walk may skip the test. Random
+// screen triangles up to 300 pixels across whose corner normals have n·L from just above the 2^-14 margin
+// (one, two or all three corners) up to 1, walked in runs of 16 over every pixel centre inside; and corners
+// just below the margin must be refused. Prints the least n·L met, in units of 2^-30.
+TEST(Illumination, LitTrianglesHaveEveryPixelLit) {
+    std::mt19937 rng(47);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    double l[3];
+    random_unit(rng, l);
+    const PowerTable<> table = sim::power_table_at_run_time(32);
+    const OneLight scene = one_light(l, table);
+    const detail::DirectionalPhong<1> model(scene.material, scene.lights, true);
+    using Planes = detail::AttributePlanes<6>;
+    int passed = 0, refused = 0;
+    long pixels = 0;
+    std::int64_t least = std::int64_t{1} << 40;
+    for (int t = 0; t < 3000; ++t) {
+        // Corner normals: unit, with n·L = target (the part along L, and a random one across it).
+        std::int32_t n[3][3];
+        const bool below = t % 5 == 0;  // a corner just below the margin: refused
+        for (int k = 0; k < 3; ++k) {
+            const bool tight = below ? k == 0 : k <= t % 3;
+            const double target = tight ? std::ldexp(below ? 0.999 : 1 + uni(0, 0.01), -14) : uni(0.001, 1);
+            double u[3];
+            random_unit(rng, u);
+            const double ul = u[0] * l[0] + u[1] * l[1] + u[2] * l[2];
+            double w[3], ww = 0;
+            for (int a = 0; a < 3; ++a) ww += (w[a] = u[a] - ul * l[a]) * (u[a] - ul * l[a]);
+            const double across = std::sqrt(1 - target * target) / std::sqrt(ww);
+            for (int a = 0; a < 3; ++a) n[k][a] = static_cast<std::int32_t>(std::lround((target * l[a] + across * w[a]) * (1 << 30)));
+        }
+        if (!model.lit(n)) {
+            ++refused;
+            continue;
+        }
+        ASSERT_FALSE(below) << "triangle " << t << ": a corner below the margin passed";
+        ++passed;
+        ScreenVertex sv[3];
+        for (auto& v : sv) v = {static_cast<std::int32_t>(uni(0, 300 * 16)), static_cast<std::int32_t>(uni(0, 300 * 16)), 0};
+        const detail::TriangleBox box = detail::measure(sv);
+        if (box.area_signed == 0 || !box.narrow) continue;
+        std::int32_t values[6][3] = {};
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) values[a][k] = n[k][a];
+        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, 0, 0, 0}, 3);
+        typename detail::DirectionalPhong<1>::RunSteps st;
+        const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {};
+        model.run_steps(st, gn, gq, false);
+        // Every pixel centre inside (by the edge functions, in double), in runs of 16 along each row's span.
+        auto edge = [&](int j, int k, double x, double y) {
+            return (sv[k].x - sv[j].x) * (y - sv[j].y) - (sv[k].y - sv[j].y) * (x - sv[j].x);
+        };
+        const double sign = box.area_signed > 0 ? 1 : -1;
+        for (int y = box.miny >> 4; y <= box.maxy >> 4; ++y) {
+            int c0 = -1, c1 = -1;
+            for (int x = box.minx >> 4; x <= box.maxx >> 4; ++x) {
+                const double px = x * 16 + 8, py = y * 16 + 8;
+                if (sign * edge(0, 1, px, py) >= 0 && sign * edge(1, 2, px, py) >= 0 && sign * edge(2, 0, px, py) >= 0) {
+                    if (c0 < 0) c0 = x;
+                    c1 = x + 1;
+                }
+            }
+            for (int c = c0; c >= 0 && c < c1; c += 16) {
+                std::int32_t nc[3];
+                planes.near<0>(c, y, nc);
+                typename detail::DirectionalPhong<1>::Run run{};
+                model.start_run(run, st, nc, {0, 0, 0});
+                for (std::uint32_t i = 0; i < 16 && c + static_cast<int>(i) < c1; ++i, ++pixels) {
+                    const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a) + i * static_cast<std::uint32_t>(st.a1));
+                    least = std::min<std::int64_t>(least, a);
+                    ASSERT_GT(a, 0) << "triangle " << t << ", pixel (" << c + static_cast<int>(i) << ", " << y << ")";
+                }
+            }
+        }
+    }
+    std::printf("lit(): %d triangles passed (%ld pixels, least n·L %lld units of 2^-30, the margin 65536), %d refused\n", passed, pixels,
+                static_cast<long long>(least), refused);
+    EXPECT_GT(passed, 1000);
+    EXPECT_GT(refused, 500);
+    EXPECT_GT(pixels, 1000000);
 }
 
 // DirectionalPhong::near_unit: a triangle it passes keeps every pixel's |n|² within 1/16 of 1, the range of

@@ -320,6 +320,7 @@ struct DirectionalPhong {
         bool view = false;  // the view's coefficients formed (specular, and a highlight can show)
         std::uint32_t lip = 0;  // with view: how fast R·V can grow along a run (growth()); 0: unknown
         bool unit = false;      // every pixel's |n|² within 1/16 of 1 (near_unit()): a coarse root by series
+        bool lit = false;       // with unit: every pixel's n·L positive (lit()): not tested per pixel
     };
     // A run's coefficients of 1 and i (those of i², and of i in the linear ones, are its triangle's: st).
     struct Run {
@@ -486,6 +487,15 @@ struct DirectionalPhong {
         auto in = [&](int k) { return dot(k, k) >= lo && dot(k, k) <= hi_; };  // (the pairs include each with itself)
         return in(0) && in(1) && in(2) && dot(0, 1) >= lo && dot(0, 2) >= lo && dot(1, 2) >= lo;
     }
+    // Whether every pixel of a triangle with corner normals n[k] (q2_30 raw, |n_k|² < 2^61) has n·L > 0 as the
+    // runs form it: n·L is at least 2^-14 at each corner, so at least that at every convex combination, far
+    // above the planes' and the runs' roundings (below 2^12 units of 2^-30 for a narrow triangle's pixels).
+    constexpr bool lit(const std::int32_t (&n)[3][3]) const {
+        constexpr auto margin = static_cast<std::int64_t>(std::uint64_t{1} << 46);  // 2^-14 in 2^-60 units
+        for (const auto& nk : n)
+            if (static_cast<std::int64_t>(dot64(nk, term[0].l)) < margin) return false;
+        return true;
+    }
     // After a run's lit pixel whose highlight may_show() ruled out (its s = R·V |v| in sv and |v|² in vv): how
     // many of the run's next pixels surely show none either, at most 15: R·V, formed here (as run_power does,
     // but from the coarse root), and r0_margin apart, grows by at most st.lip per pixel. (The margin covers
@@ -506,16 +516,27 @@ struct DirectionalPhong {
     // inside what a ramp entry of 2^-10 or wider rounds to its last entry (render.hpp, PhongSpans::entry).
     template <bool Coarse = false, bool Unit = false>
     [[gnu::always_inline]] static constexpr std::uint32_t run_ndl(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
+        if constexpr (Coarse) return run_ndl29<Unit>(nn, a, h, rn) >> 2;
         if (a <= 0) return 0;
-        if constexpr (Coarse && Unit) {
+        h = (32 - bit_length(nn)) >> 1;
+        rn = rsqrt31(nn << (2 * h));
+        return ndl_of(a, h, rn);
+    }
+    // run_ndl<true, Unit> before its last shift: coarse N·L with 29 fraction bits, for a ramp's entry alone
+    // (PhongSpans::entry29 rounds it as entry() rounds the 27-bit value: one shift fewer per pixel).
+    // Lit: a > 0 known (RunSteps::lit).
+    template <bool Unit = false, bool Lit = false>
+    [[gnu::always_inline]] static constexpr std::uint32_t run_ndl29(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
+        if (!Lit && a <= 0) return 0;
+        if constexpr (Unit) {
             h = 0;
             rn = series_root(nn);
-            return ndl_of<false>(a, 0, rn);
+            return hi(static_cast<std::uint32_t>(a), rn);
         }
         // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
         h = (32 - bit_length(nn)) >> 1;
-        rn = Coarse ? rsqrt31_coarse(nn << (2 * h)) : rsqrt31(nn << (2 * h));
-        return ndl_of<!Coarse>(a, h, rn);
+        rn = rsqrt31_coarse(nn << (2 * h));
+        return hi(static_cast<std::uint32_t>(a), rn) << h;
     }
     // 2^31 / sqrt(nn / 2^30) for nn within 1/16 of 2^30, from the series 1/sqrt(1 - e) = 1 + e/2 + 3e²/8 +
     // 5e³/16 + ... at e = 1 - nn / 2^30 (the rest below 2^-17.7): no table, no Newton step. Its powers in

@@ -252,12 +252,13 @@ struct AttributePlanes {
     // The planes are kept scaled so that every value is read as bits 16 to 47 (shifts[k] folded in): one
     // constant shift per read instead of a variable 64-bit one.
     static constexpr int read_shift = frac + 1;
-    std::uint64_t base[n] = {}, gx[n] = {}, gy[n] = {};
-    std::int32_t step[n] = {};
+    // (Every member set by the constructor: the planes past `count` zeroed there, not all of them first.)
+    std::uint64_t base[n], gx[n], gy[n];
+    std::int32_t step[n];
     // The values in 32 bits (modulo 2^32): exact at pixel (ox, oy), the box's first, and stepped from there by
     // `step` per column and `step_y` per row, each within half a unit: a pixel (dx, dy) from it is within
     // (|dx| + |dy| + 1) / 2 units of exact (near(); a narrow triangle is below 1024 pixels across).
-    std::int32_t at_o[n] = {}, step_y[n] = {};
+    std::int32_t at_o[n], step_y[n];
     int ox = 0, oy = 0;
 
     // values[k][0..2] at the vertices; shifts[k] in [0, frac + 1] (frac + 1: read halved). Only the first
@@ -269,6 +270,9 @@ struct AttributePlanes {
         // The edges' components times the area's sign (once, not per attribute).
         const std::int64_t dx10 = sign * (std::int64_t{v[1].x} - v[0].x), dy10 = sign * (std::int64_t{v[1].y} - v[0].y);
         const std::int64_t dx20 = sign * (std::int64_t{v[2].x} - v[0].x), dy20 = sign * (std::int64_t{v[2].y} - v[0].y);
+        ox = box.minx < 0 ? 0 : box.minx >> 4;  // (pixels drawn are on the screen: right of and below it)
+        oy = box.miny < 0 ? 0 : box.miny >> 4;
+        const std::uint32_t sox = static_cast<std::uint32_t>(ox) << 4, soy = static_cast<std::uint32_t>(oy) << 4;  // in sub-pixels
 #pragma GCC unroll 8
         for (std::size_t k = 0; k < count; ++k) {
             const std::int64_t d1 = std::int64_t{values[k][1]} - values[k][0], d2 = std::int64_t{values[k][2]} - values[k][0];
@@ -284,15 +288,19 @@ struct AttributePlanes {
             // of the rounded shift, whatever the sign).
             step[k] = static_cast<std::int32_t>(bits_from((ux << 4) + half, shift));
             step_y[k] = static_cast<std::int32_t>(bits_from((uy << 4) + half, shift));
+            // exact(ox, oy) while the plane is in registers: bits shift.. of b + ux·16·ox + uy·16·oy.
+            at_o[k] = static_cast<std::int32_t>(bits_from(b + ux * sox + uy * soy, shift));
             // Scaled by 2^(read_shift - shift), modulo 2^64: bits shift.. of the sum become bits 16.. .
             const int up = read_shift - shift;
             base[k] = shift_left(b, up);
             gx[k] = shift_left(ux, 4 + up);
             gy[k] = shift_left(uy, 4 + up);
         }
-        ox = box.minx < 0 ? 0 : box.minx >> 4;  // (pixels drawn are on the screen: right of and below it)
-        oy = box.miny < 0 ? 0 : box.miny >> 4;
-        exact(ox, oy, at_o);
+#pragma GCC unroll 8
+        for (std::size_t k = count; k < n; ++k) {
+            base[k] = gx[k] = gy[k] = 0;
+            step[k] = step_y[k] = at_o[k] = 0;
+        }
     }
 
     // The values at pixel (x, y) from at_o and the steps (see at_o): values First to First + M - 1 (all of them by

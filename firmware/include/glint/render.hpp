@@ -340,10 +340,12 @@ struct PhongSpans {
             if (ramp == nullptr) {
                 runs_without_ramp<Test>(p, z, zacc, dz, row, c0, c1);
             } else if (steps->view) {
-                if (coarse_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
+                if (coarse_root && steps->unit && steps->lit) runs<Test, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
+                else if (coarse_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
                 else runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
             } else {
-                if (coarse_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
+                if (coarse_root && steps->unit && steps->lit) runs<Test, false, true, true, true>(p, z, zacc, dz, row, c0, c1);
+                else if (coarse_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
                 else runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
             }
             return true;
@@ -383,7 +385,7 @@ struct PhongSpans {
     // entries would come out different too often (test_regression: accuracy against the judge). In a
     // triangle whose normals stay near unit length (RunSteps::unit) that root comes from a series (Unit).
     static constexpr bool coarse_root = ramp_bits<Format> <= 10;
-    template <bool Test, bool Spec, bool Ramp, bool Unit = false>
+    template <bool Test, bool Spec, bool Ramp, bool Unit = false, bool Lit = false>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
         const std::uint8_t* const entries = ramp;
@@ -414,10 +416,12 @@ struct PhongSpans {
                     if (!Unit && nn < Model::least_nn) return pixel_run(p, run, i, c, row);
                     int h = 0;
                     std::uint32_t rn = 0;
-                    std::uint32_t ndl = Model::template run_ndl<coarse, Unit>(nn, static_cast<std::int32_t>(a), h, rn);
+                    // N·L: coarse with 29 fraction bits (the entry's alone), else 27 (run_ndl).
+                    std::uint32_t ndl = coarse ? Model::template run_ndl29<Unit, Lit>(nn, static_cast<std::int32_t>(a), h, rn)
+                                               : Model::run_ndl(nn, static_cast<std::int32_t>(a), h, rn);
                     if constexpr (Spec) {
-                        if (static_cast<std::int32_t>(a) > 0 && i >= next) {
-                            if constexpr (coarse) ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // the test's and the highlight's: fine
+                        if ((Lit || static_cast<std::int32_t>(a) > 0) && i >= next) {
+                            if constexpr (coarse) ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // the test's and the highlight's: fine, 27 bits
                             // The view's values at i (at()'s Horner forms), only where the pixel is tested.
                             const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);
                             if (vv < (Model::least_nn << 2)) return pixel_run(p, run, i, c, row);
@@ -431,9 +435,10 @@ struct PhongSpans {
                             } else {
                                 next += skip(sv, vv);
                             }
+                            if constexpr (coarse) ndl <<= 2;  // (exact: the entry as from 29 bits)
                         }
                     }
-                    if constexpr (Ramp) copy_entry<Format>(p, entries, entry(ndl));
+                    if constexpr (Ramp) copy_entry<Format>(p, entries, coarse ? entry29(ndl) : entry(ndl));
                     else diffuse(p, ndl);
                 }();
                 nn += dn, dn += ddn, a += da;
@@ -466,6 +471,9 @@ struct PhongSpans {
     // per pixel). Coarse N·L (run_ndl) may exceed 1 by up to 2^11 units; below 1 + 2^-10 - 2^-16 it still
     // rounds to the last entry at most.
     static constexpr std::uint32_t entry(std::uint32_t ndl) { return (ndl + (1u << (step_bits - 3))) >> (ramp_shift<Format> - 2); }
+    // The same entry from N·L with 29 fraction bits (run_ndl29): the two bits more round the same way, as
+    // they add less than one to a numerator that is then divided by 2^(ramp_shift - 2), a whole number.
+    static constexpr std::uint32_t entry29(std::uint32_t ndl) { return (ndl + (1u << (step_bits - 1))) >> ramp_shift<Format>; }
     [[gnu::noinline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
         planes.template near<0>(c, row, n);
@@ -896,7 +904,10 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (runs) {
                             const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
                             model.run_steps(steps, gn, gq, !free);
-                            if constexpr (decltype(shade)::coarse_root) steps.unit = phong_ramp && model.near_unit(n);
+                            if constexpr (decltype(shade)::coarse_root) {
+                                steps.unit = phong_ramp && model.near_unit(n);
+                                steps.lit = steps.unit && model.lit(n);
+                            }
                             if (steps.view) {  // how far a pixel's highlight test rules out the run's next ones
                                 const int read = sp_bits > Planes::frac ? Planes::frac : sp_bits;
                                 for (auto& qk : q)
