@@ -15,17 +15,21 @@ set(baked_dir ${CMAKE_CURRENT_BINARY_DIR}/baked)
 file(MAKE_DIRECTORY ${baked_dir})
 # name : scene : shading : bake options : label. The standard scene is defined with a 16-bit z-buffer (as the
 # peers draw it); the baker leaves it out for a single convex culled object, which `gouraud_no_z` shows.
-# `edges` and `edges_ramp` are cross-checks rather than benchmarks: spans cut by every side of the window and
-# hidden by the depth test, which the standard scene has none of, drawn by the same walks (their checksums
-# must equal too): edges.toml's two lights take Gouraud's channel-by-channel walk, edges_ramp.toml's one the
-# colour ramp's.
+# `edges*` are cross-checks rather than benchmarks: spans cut by every side of the window and hidden by the
+# depth test, which the standard scene has none of, drawn by the same walks (their checksums must equal too):
+# edges.toml's two lights take Gouraud's channel-by-channel walk and Phong's exact weights per pixel,
+# edges_ramp.toml's one the colour ramp's walk and Phong's runs through the ramp; flat, the firmware's call per
+# pixel behind the depth test (the host draws flat through a ramp of one entry: detail::flat_as_ramp).
 set(configs
   "flat:standard:flat:--depth-buffer:flat, z-buffer"
   "gouraud:standard:gouraud:--depth-buffer:Gouraud, z-buffer"
   "gouraud_no_z:standard:gouraud::Gouraud, no z-buffer (as baked)"
   "phong:standard_specular:phong:--depth-buffer:Phong + specular n = 32, z-buffer"
   "edges:edges:gouraud:--depth-buffer:Gouraud, z-buffer, spans clipped and occluded (edges.toml)"
-  "edges_ramp:edges_ramp:gouraud:--depth-buffer:Gouraud through colour ramps, spans clipped and occluded (edges_ramp.toml)")
+  "edges_ramp:edges_ramp:gouraud:--depth-buffer:Gouraud through colour ramps, spans clipped and occluded (edges_ramp.toml)"
+  "edges_flat:edges:flat:--depth-buffer:flat, z-buffer, spans clipped and occluded (edges.toml)"
+  "edges_phong:edges:phong:--depth-buffer:Phong, two lights, spans clipped and occluded (edges.toml)"
+  "edges_ramp_phong:edges_ramp:phong:--depth-buffer:Phong through colour ramps, spans clipped and occluded (edges_ramp.toml)")
 set(frames 2)
 # The header of the README's table; each test writes one row (mcu_bench.py).
 file(WRITE ${GLINT_REPORT_DIR}/mcu.0_header.txt
