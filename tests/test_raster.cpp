@@ -452,6 +452,77 @@ TEST(Raster, RampSpanSse2EqualsTheScalarLoop) {
     std::printf("ramp spans: %d lanes past a span's end whose entry lies past the ramp (clamped)\n", outside);
     EXPECT_GT(outside, 1000);  // the clamp is exercised
 }
+
+#if defined(GLINT_SPAN_AVX512)
+// The AVX-512 rows (span_sse2.hpp ramp_rows_rgb565_avx512) against the scalar loop, on CPUs that have it:
+// random spans of 1 to 70 pixels in rows exactly as wide as the span's end (heap buffers of that size: the
+// masked lanes past the span must touch nothing, which the sanitizer build checks), the intensity anywhere
+// in the ramp with slopes from none to a whole ramp within the span, so that each of the entries' three
+// ways is taken: permuted from a window of 64, gathered (a group spanning more), and broadcast (a ramp of
+// two entries, as flat shading's, its one entry). Prints how many groups took each.
+TEST(Raster, RampRowsAvx512EqualsTheScalarLoop) {
+    if (!detail::avx512_spans()) GTEST_SKIP() << "this CPU has no AVX-512 (F, BW, VL): the SSE2 rows are used";
+    constexpr int shift = ramp_shift<Rgb565>, entries = ramp_entries<Rgb565>;
+    std::mt19937 rng(37);
+    int window = 0, gathered = 0, broadcast = 0;
+    for (int t = 0; t < 20000; ++t) {
+        const bool small = t % 10 == 0;  // flat's ramp: two entries, every intensity 0
+        const int last = small ? 1 : entries - 1;
+        std::vector<std::uint8_t> ramp(2 * static_cast<std::size_t>(last + 1));
+        for (std::uint8_t& b : ramp) b = static_cast<std::uint8_t>(rng());
+        const int n = 1 + static_cast<int>(rng() % 70), c0 = static_cast<int>(rng() % 9), c1 = c0 + n;
+        std::uint32_t acc[2], step[2];
+        acc[0] = (1u << 26) + static_cast<std::uint32_t>(rng() % ((1u << 29) - (1u << 26)));
+        step[0] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rng() % (1u << 21)) - (1 << 20));
+        const std::uint32_t hi = static_cast<std::uint32_t>(last) << shift;  // every entry within the ramp
+        std::uint32_t a = static_cast<std::uint32_t>(rng() % (hi + 1)), b = a;
+        switch (small ? 0 : rng() % 3) {
+            case 0: break;                                                                           // constant
+            case 1: b = static_cast<std::uint32_t>(rng() % (hi + 1)); break;                         // anywhere
+            default: b = std::min<std::uint32_t>(hi, a + static_cast<std::uint32_t>(rng() % (64u << shift)));  // a few entries
+        }
+        if (small) a = b = 0;
+        acc[1] = a;
+        step[1] = n > 1 ? static_cast<std::uint32_t>((static_cast<std::int64_t>(b) - a) / (n - 1)) : 0;
+        std::vector<std::uint16_t> z(static_cast<std::size_t>(c1)), z_want;
+        std::vector<std::uint8_t> px(static_cast<std::size_t>(2 * c1)), px_want;
+        for (int i = 0; i < c1; ++i) {
+            z[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(((acc[0] + static_cast<std::uint32_t>(i - c0) * step[0]) >> 14) + (rng() % 2000) - 1000);
+            px[static_cast<std::size_t>(2 * i)] = static_cast<std::uint8_t>(rng());
+            px[static_cast<std::size_t>(2 * i + 1)] = static_cast<std::uint8_t>(rng());
+        }
+        z_want = z;
+        px_want = px;
+        std::uint32_t zs = acc[0], ts = acc[1];
+        for (int i = c0; i < c1; ++i, zs += step[0], ts += step[1]) {
+            const auto z16 = static_cast<std::uint16_t>(zs >> detail::step_bits);
+            if (z16 < z_want[static_cast<std::size_t>(i)]) {
+                z_want[static_cast<std::size_t>(i)] = z16;
+                std::memcpy(&px_want[static_cast<std::size_t>(2 * i)], &ramp[2 * static_cast<std::size_t>(ts >> shift)], 2);
+            }
+        }
+        // How its groups of 16 take their entries (as the function decides it).
+        for (int g = 0; g < n; g += 16) {
+            const int count = std::min(16, n - g);
+            const std::uint32_t e0 = std::min<std::uint32_t>((acc[1] + static_cast<std::uint32_t>(g) * step[1]) >> shift, static_cast<std::uint32_t>(last));
+            const std::uint32_t e1 = std::min<std::uint32_t>((acc[1] + static_cast<std::uint32_t>(g + count - 1) * step[1]) >> shift, static_cast<std::uint32_t>(last));
+            const std::uint32_t range = e0 > e1 ? e0 - e1 : e1 - e0;
+            if (range < 64 && last >= 63) ++window;
+            else if (range == 0) ++broadcast;
+            else ++gathered;
+        }
+        const std::int32_t spans[1][2] = {{c0, c1}};
+        const std::uint32_t za = acc[0] - static_cast<std::uint32_t>(c0) * step[0], ta = acc[1] - static_cast<std::uint32_t>(c0) * step[1];
+        detail::ramp_rows_rgb565_avx512<shift>(z.data(), c1, px.data(), 2 * c1, 1, spans, za, ta, step, {0, 0}, ramp.data(), last);
+        ASSERT_EQ(z, z_want) << "span " << t << ": " << c0 << " to " << c1;
+        ASSERT_EQ(px, px_want) << "span " << t << ": " << c0 << " to " << c1;
+    }
+    std::printf("AVX-512 ramp rows: groups of 16 with their entries permuted %d, gathered %d, broadcast %d\n", window, gathered, broadcast);
+    EXPECT_GT(window, 1000);
+    EXPECT_GT(gathered, 1000);
+    EXPECT_GT(broadcast, 1000);
+}
+#endif
 #endif
 
 // The depth of a vertex comes from one 32-bit division (geometry.hpp): within 4.5 of the exact

@@ -290,6 +290,13 @@ struct RampSpans {
             };
 #if defined(GLINT_SPAN_SSE2)
             if constexpr (std::is_same_v<Format, Rgb565>) {
+#if defined(GLINT_SPAN_AVX512)
+                if (!std::is_constant_evaluated() && detail::avx512_spans()) {
+                    detail::ramp_rows_rgb565_avx512<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, n, spans, za, ta, dx, dy, ramp,
+                                                                         ramp_entries<Format> - 1);
+                    return true;
+                }
+#endif
                 if (!std::is_constant_evaluated()) {
                     detail::ramp_rows_rgb565_sse2<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, frame.width < z_stride ? frame.width : z_stride,
                                                                        n, spans, za, ta, dx, dy, ramp, ramp_entries<Format> - 1, pixels);
@@ -790,10 +797,15 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 } px{};
                 Format::store(px.b, flat_colour);
                 if constexpr (F.depth_test && detail::flat_as_ramp) {
-                    // Behind the depth test as a ramp of one entry (an intensity of 0 everywhere): the ramp's
-                    // walk of whole rows (RampSpans), not a call per pixel.
+                    // Behind the depth test as a ramp (an intensity of 0 everywhere: its first entry), the
+                    // ramp's walk of whole rows (RampSpans), not a call per pixel. RGB565's: 64 entries, the
+                    // colour in each (the AVX-512 walk reads a window of 64 entries from the least it needs).
                     constexpr std::int32_t none[1][3] = {{0, 0, 0}};
-                    rasterize<1, false, F.wide_triangles, true>(sv, none, window, depth, detail::RampSpans<Format, true>{target.frame, band, px.b});
+                    constexpr std::size_t entries = std::is_same_v<Format, Rgb565> ? 64 : 1;
+                    std::uint8_t same[entries * Format::bytes];
+                    for (std::size_t k = 0; k < entries; ++k)
+                        for (std::size_t i = 0; i < Format::bytes; ++i) same[k * Format::bytes + i] = px.b[i];
+                    rasterize<1, false, F.wide_triangles, true>(sv, none, window, depth, detail::RampSpans<Format, true>{target.frame, band, same});
                 } else {
                     rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, px](const Fragment& fr) {
                         std::uint8_t* p = frame.at(fr.x, fr.y - band);

@@ -1,7 +1,8 @@
 // glint/detail/span_sse2.hpp — Gouraud's RGB565 spans behind the depth test with SSE2, eight pixels per step:
 // the host's counterpart of span_asm.hpp (x86-64 always has SSE2; the simulator, the tests and the host
 // benchmark take it). Two kinds: the colour's three channels stepped (render.hpp's GouraudSpans) and the
-// intensity stepped into a colour ramp (RampSpans, ramp.hpp: one light, one material colour).
+// intensity stepped into a colour ramp (RampSpans, ramp.hpp: one light, one material colour). The ramp's rows
+// also with AVX-512, sixteen pixels per step, where the CPU has it (asked at run time: the build assumes SSE2).
 //
 // Conventions
 //   - The same pixels as the scalar loops they stand for, bit for bit (test_raster compares each with its
@@ -24,7 +25,9 @@
 //     blends, the colours' shifts and packs (about 45 x86-64 instructions; a ramp's eight entries read one
 //     by one, about 50); per span the lanes' starts (the steps' vectors are formed once per chunk of rows:
 //     Sse2Steps). .ci/bench gives the frame's exact count.
-//   - Compiled where the compiler defines __SSE2__ (GLINT_SPAN_SSE2); nothing here elsewhere.
+//   - Compiled where the compiler defines __SSE2__ (GLINT_SPAN_SSE2); the AVX-512 rows on x86-64 with GCC or
+//     Clang (GLINT_SPAN_AVX512: functions of their own with the target attribute, never inlined into code
+//     built for SSE2 alone); nothing here elsewhere.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +35,17 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+// (GCC 12's AVX-512 intrinsics form their unused lanes from a self-initialised variable, which
+// -Wmaybe-uninitialized reports at the header's lines where they are inlined: silenced for the header.)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#endif
+#include <immintrin.h>
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #define GLINT_SPAN_SSE2 1
 
 namespace glint::detail {
@@ -228,6 +242,77 @@ inline void ramp_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* 
         else scalar(z, pixel, c0, c1, zs, ts);
     }
 }
+
+// The same rows with AVX-512 (F, BW, VL), where the CPU has it (avx512_spans(): asked once, at run time;
+// the build itself assumes no more than SSE2): sixteen pixels per group, its lanes past the span masked off
+// in every load and store (no room needed, nothing of the frame or depth outside the span touched), the
+// depth compared as unsigned 16-bit lanes. The entries: a group's are monotonic along its span (the
+// intensity is linear), so its least and greatest are those of its first and last pixel. Within 64 entries
+// of each other (the common case: a few entries per pixel) they are permuted from the 64 entries from the
+// least (VPERMI2W), in a ramp of 64 entries or more; all one entry in a smaller ramp, that entry broadcast;
+// otherwise gathered (VPGATHERDD, slower than the SSE2 group on the machine measured): the 32-bit word at
+// byte 2·entry - 2 holds the entry in its high half (entry 0: the word at byte 0, its low half). `last`: the
+// ramp's last entry, at least 1; no byte of the ramp is read outside [0, 2·last + 2), nor outside the
+// entries a span needs and the window of 64 from its least (flat shading's one colour: a ramp of 64 equal
+// entries, render.hpp).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GLINT_SPAN_AVX512 1
+inline bool avx512_spans() {
+    static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+    return yes;
+}
+template <int Shift>
+__attribute__((target("avx512f,avx512bw,avx512vl"))) inline void ramp_rows_rgb565_avx512(std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride, int n,
+                                                                                         const std::int32_t (*spans)[2], std::uint32_t za, std::uint32_t ta,
+                                                                                         const std::uint32_t (&dx)[2], const std::uint32_t (&dy)[2],
+                                                                                         const std::uint8_t* ramp, int last) {
+    const __m512i lane = _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+    const __m512i zlane = _mm512_mullo_epi32(lane, _mm512_set1_epi32(static_cast<int>(dx[0]))), tlane = _mm512_mullo_epi32(lane, _mm512_set1_epi32(static_cast<int>(dx[1])));
+    const __m512i zby16 = _mm512_set1_epi32(static_cast<int>(16 * dx[0])), tby16 = _mm512_set1_epi32(static_cast<int>(16 * dx[1]));
+    const __m512i top = _mm512_set1_epi32(last), zero = _mm512_setzero_si512(), two = _mm512_set1_epi32(2);
+    const auto ulast = static_cast<std::uint32_t>(last);
+    auto entry_of = [&](std::uint32_t t) { return (t >> Shift) < ulast ? t >> Shift : ulast; };
+    for (int i = 0; i < n; ++i, za += dy[0], ta += dy[1], z += z_stride, pixel += pixel_stride) {
+        const std::int32_t c0 = spans[i][0], c1 = spans[i][1];
+        if (c0 >= c1) continue;
+        std::uint32_t ts = ta + static_cast<std::uint32_t>(c0) * dx[1];
+        __m512i zacc = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(za + static_cast<std::uint32_t>(c0) * dx[0])), zlane);
+        __m512i tacc = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(ts)), tlane);
+        std::uint16_t* zp = z + c0;
+        std::uint8_t* pp = pixel + 2 * c0;
+        for (int left = c1 - c0;; left -= 16, zp += 16, pp += 32, ts += 16 * dx[1]) {
+            const int count = left >= 16 ? 16 : left;
+            const auto in = static_cast<__mmask16>(left >= 16 ? 0xFFFFu : (1u << left) - 1);
+            const __m256i zn = _mm512_cvtepi32_epi16(_mm512_srli_epi32(zacc, 14));
+            const __mmask16 draw = _mm256_mask_cmplt_epu16_mask(in, zn, _mm256_maskz_loadu_epi16(in, zp));
+            _mm256_mask_storeu_epi16(zp, draw, zn);
+            const std::uint32_t e0 = entry_of(ts), e1 = entry_of(ts + static_cast<std::uint32_t>(count - 1) * dx[1]);
+            const std::uint32_t lo = e0 < e1 ? e0 : e1, hi = e0 < e1 ? e1 : e0;
+            __m256i colour;
+            const __m512i e = _mm512_min_epu32(_mm512_srli_epi32(tacc, Shift), top);
+            if (hi - lo < 64 && ulast >= 63) {
+                const std::uint32_t base = lo < ulast - 63 ? lo : ulast - 63;  // the 64 entries from base lie in the ramp
+                const __m512i w0 = _mm512_loadu_si512(ramp + 2 * std::size_t{base}), w1 = _mm512_loadu_si512(ramp + 2 * std::size_t{base} + 64);
+                const __m256i at = _mm256_sub_epi16(_mm512_cvtepi32_epi16(e), _mm256_set1_epi16(static_cast<short>(base)));
+                colour = _mm512_castsi512_si256(_mm512_permutex2var_epi16(w0, _mm512_castsi256_si512(at), w1));
+            } else if (lo == hi) {
+                std::uint16_t v;
+                __builtin_memcpy(&v, ramp + 2 * std::size_t{lo}, 2);
+                colour = _mm256_set1_epi16(static_cast<short>(v));
+            } else {
+                const __mmask16 first = _mm512_cmpeq_epi32_mask(e, zero);
+                const __m512i at = _mm512_mask_mov_epi32(_mm512_sub_epi32(_mm512_add_epi32(e, e), two), first, zero);
+                const __m512i word = _mm512_mask_i32gather_epi32(zero, draw, at, ramp, 1);
+                colour = _mm512_cvtepi32_epi16(_mm512_mask_mov_epi32(_mm512_srli_epi32(word, 16), first, word));
+            }
+            _mm256_mask_storeu_epi16(pp, draw, colour);
+            if (left <= 16) break;
+            zacc = _mm512_add_epi32(zacc, zby16);
+            tacc = _mm512_add_epi32(tacc, tby16);
+        }
+    }
+}
+#endif
 
 }  // namespace glint::detail
 
