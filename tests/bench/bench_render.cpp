@@ -65,6 +65,19 @@ void render_specialised(benchmark::State& state, const char* file, sim::Shading 
     if (shading == sim::Shading::phong) render_standard<specular_features>(state, file, shading);
     else render_standard<standard_features>(state, file, shading);
 }
+#if defined(GLINT_SPAN_AVX512)
+// The same with the colour ramp's rows in SSE2 even where the CPU has AVX-512 (span_sse2.hpp): the two walks
+// compared on one machine. Skipped where the CPU has no AVX-512 (the standard cases are then SSE2 already).
+void render_sse2(benchmark::State& state, const char* file, sim::Shading shading) {
+    if (!glint::detail::avx512_spans()) {
+        state.SkipWithError("no AVX-512 on this CPU: the standard cases take SSE2");
+        return;
+    }
+    glint::detail::avx512_spans_allowed = false;
+    render_standard(state, file, shading);
+    glint::detail::avx512_spans_allowed = true;
+}
+#endif
 
 }  // namespace
 
@@ -75,5 +88,9 @@ BENCHMARK_CAPTURE(render_standard, phong_specular_n32, "standard_specular.toml",
 BENCHMARK_CAPTURE(render_specialised, flat, "standard.toml", glint::sim::Shading::flat)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render_specialised, gouraud, "standard.toml", glint::sim::Shading::gouraud)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(render_specialised, phong_specular_n32, "standard_specular.toml", glint::sim::Shading::phong)->Unit(benchmark::kMillisecond);
+#if defined(GLINT_SPAN_AVX512)
+BENCHMARK_CAPTURE(render_sse2, flat, "standard.toml", glint::sim::Shading::flat)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(render_sse2, gouraud, "standard.toml", glint::sim::Shading::gouraud)->Unit(benchmark::kMillisecond);
+#endif
 
 BENCHMARK_MAIN();

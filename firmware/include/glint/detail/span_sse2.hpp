@@ -257,9 +257,11 @@ inline void ramp_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* 
 // entries, render.hpp).
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define GLINT_SPAN_AVX512 1
+// false: the SSE2 rows even where the CPU has AVX-512 (the host benchmark's cases that compare the two).
+inline bool avx512_spans_allowed = true;
 inline bool avx512_spans() {
-    static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
-    return yes;
+    static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+    return cpu && avx512_spans_allowed;
 }
 template <int Shift>
 __attribute__((target("avx512f,avx512bw,avx512vl"))) inline void ramp_rows_rgb565_avx512(std::uint16_t* z, int z_stride, std::uint8_t* pixel, int pixel_stride, int n,
