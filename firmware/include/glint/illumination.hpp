@@ -418,14 +418,13 @@ struct DirectionalPhong {
     constexpr void start_run(Run& r, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
         r.st = &st;
         r.nn[0] = static_cast<std::uint32_t>(round_down(dot64(n, n), 30));
-        r.nn[1] = static_cast<std::uint32_t>(round_down(2 * dot64(n, st.gn), 30));
+        r.nn[1] = static_cast<std::uint32_t>(round_down(dot64(n, st.gn), 29));  // (2 n·gn, rounded at 2^30: the same bits)
         r.a = round_down(dot64(n, term[0].l), 30);
         if (!st.view) return;
         const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
                                    static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
-        const std::uint64_t vv = dot64(v, v), vg = 2 * dot64(v, st.gv);
-        r.vv[0] = static_cast<std::uint32_t>(round_down(vv, 30));
-        r.vv[1] = static_cast<std::uint32_t>(round_down(vg, 30));
+        r.vv[0] = static_cast<std::uint32_t>(round_down(dot64(v, v), 30));
+        r.vv[1] = static_cast<std::uint32_t>(round_down(dot64(v, st.gv), 29));  // (2 v·gv, as nn[1])
         r.nv[0] = round_down(dot64(n, v), 31);
         r.nv[1] = round_down(dot64(n, st.gv) + dot64(st.gn, v), 31);
         r.lv = round_down(dot64(term[0].l, v), 31);
