@@ -238,7 +238,7 @@ template <typename Format>
     for (std::size_t i = 0; i < static_cast<std::size_t>(Format::bytes); ++i) p[i] = c[i];
 }
 
-// Flat shading behind the depth test through RampSpans (a ramp of one entry) where its rows are walked with
+// Flat shading behind the depth test through RampSpans (a ramp of one entry: Flat) where its rows are walked with
 // SSE2: on the host benchmark's standard scene faster than a call per pixel; on Cortex-M3 not (tests/mcu
 // bench_flat counts more instructions through the ramp's assembly than by the call per pixel).
 #if defined(GLINT_SPAN_SSE2)
@@ -250,10 +250,11 @@ inline constexpr bool flat_as_ramp = false;
 // Gouraud's pixels through a colour ramp (ramp.hpp): the stepped intensity's entry, copied. With the depth
 // test the shading stage walks a chunk's rows itself (raster.hpp's rows hook): two accumulators, a shift and
 // a copy per pixel; RGB565 on Cortex-M by the assembly (detail/span_asm.hpp), on x86-64 eight pixels at a
-// time with SSE2 (detail/span_sse2.hpp).
-template <typename Format, bool Depth>
+// time with SSE2 (detail/span_sse2.hpp). Flat: a ramp of one entry, every intensity 0 (flat_as_ramp).
+template <typename Format, bool Depth, bool Flat = false>
 struct RampSpans {
     static constexpr std::size_t M = plane_array<1, Depth>;
+    static constexpr int last = Flat ? 0 : ramp_entries<Format> - 1;  // the ramp's last entry
     FrameView<Format> frame;
     int band;
     const std::uint8_t* ramp;
@@ -292,14 +293,13 @@ struct RampSpans {
             if constexpr (std::is_same_v<Format, Rgb565>) {
 #if defined(GLINT_SPAN_AVX512)
                 if (!std::is_constant_evaluated() && detail::avx512_spans()) {
-                    detail::ramp_rows_rgb565_avx512<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, n, spans, za, ta, dx, dy, ramp,
-                                                                         ramp_entries<Format> - 1);
+                    detail::ramp_rows_rgb565_avx512<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, n, spans, za, ta, dx, dy, ramp, last);
                     return true;
                 }
 #endif
                 if (!std::is_constant_evaluated()) {
                     detail::ramp_rows_rgb565_sse2<ramp_shift<Format>>(z, z_stride, frame.at(0, row - band), frame.stride, frame.width < z_stride ? frame.width : z_stride,
-                                                                       n, spans, za, ta, dx, dy, ramp, ramp_entries<Format> - 1, pixels);
+                                                                       n, spans, za, ta, dx, dy, ramp, last, pixels);
                     return true;
                 }
             }
@@ -797,15 +797,10 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 } px{};
                 Format::store(px.b, flat_colour);
                 if constexpr (F.depth_test && detail::flat_as_ramp) {
-                    // Behind the depth test as a ramp (an intensity of 0 everywhere: its first entry), the
-                    // ramp's walk of whole rows (RampSpans), not a call per pixel. RGB565's: 64 entries, the
-                    // colour in each (the AVX-512 walk reads a window of 64 entries from the least it needs).
+                    // Behind the depth test as a ramp of one entry (an intensity of 0 everywhere): the ramp's
+                    // walk of whole rows (RampSpans), not a call per pixel.
                     constexpr std::int32_t none[1][3] = {{0, 0, 0}};
-                    constexpr std::size_t entries = std::is_same_v<Format, Rgb565> ? 64 : 1;
-                    std::uint8_t same[entries * Format::bytes];
-                    for (std::size_t k = 0; k < entries; ++k)
-                        for (std::size_t i = 0; i < Format::bytes; ++i) same[k * Format::bytes + i] = px.b[i];
-                    rasterize<1, false, F.wide_triangles, true>(sv, none, window, depth, detail::RampSpans<Format, true>{target.frame, band, same});
+                    rasterize<1, false, F.wide_triangles, true>(sv, none, window, depth, detail::RampSpans<Format, true, true>{target.frame, band, px.b});
                 } else {
                     rasterize<0, false, F.wide_triangles, F.depth_test>(sv, nullptr, window, depth, [frame = target.frame, band, px](const Fragment& fr) {
                         std::uint8_t* p = frame.at(fr.x, fr.y - band);

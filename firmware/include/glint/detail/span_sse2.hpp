@@ -248,13 +248,11 @@ inline void ramp_rows_rgb565_sse2(std::uint16_t* z, int z_stride, std::uint8_t* 
 // in every load and store (no room needed, nothing of the frame or depth outside the span touched), the
 // depth compared as unsigned 16-bit lanes. The entries: a group's are monotonic along its span (the
 // intensity is linear), so its least and greatest are those of its first and last pixel. Within 64 entries
-// of each other (the common case: a few entries per pixel) they are permuted from the 64 entries from the
-// least (VPERMI2W), in a ramp of 64 entries or more; all one entry in a smaller ramp, that entry broadcast;
-// otherwise gathered (VPGATHERDD, slower than the SSE2 group on the machine measured): the 32-bit word at
-// byte 2·entry - 2 holds the entry in its high half (entry 0: the word at byte 0, its low half). `last`: the
-// ramp's last entry, at least 1; no byte of the ramp is read outside [0, 2·last + 2), nor outside the
-// entries a span needs and the window of 64 from its least (flat shading's one colour: a ramp of 64 equal
-// entries, render.hpp).
+// of each other (the common case: a few entries per pixel) in a ramp of 64 entries or more, they are
+// permuted from the 64 entries from the least (VPERMI2W); all one entry in a smaller ramp (flat shading's, of
+// one entry), that entry broadcast; otherwise gathered (VPGATHERDD): the 32-bit word at byte 2·entry - 2
+// holds the entry in its high half (entry 0: the word at byte 0, its low half). `last`: the ramp's last
+// entry; no byte outside [0, 2·last + 2) is read.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define GLINT_SPAN_AVX512 1
 // false: the SSE2 rows even where the CPU has AVX-512 (the host benchmark's cases that compare the two).
