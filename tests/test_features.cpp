@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <initializer_list>
 #include <memory>
 #include <random>
@@ -306,4 +307,81 @@ TEST(Features, LightKindsLeftOutAddNothing) {
     unattenuated.light[0].attenuation = {};
     constexpr Features no_attenuation{.attenuation = false};
     EXPECT_EQ(illuminate<no_attenuation>(s, eye, m, near), illuminate(s, eye, m, unattenuated));
+}
+
+namespace {
+// A scene's Phong objects drawn into Format at frame f, with their highlight floors (ramp.hpp) or without.
+template <typename Format>
+std::vector<std::uint8_t> draw_phong(const std::string& file, int f, bool floors) {
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
+    sim::RenderOptions opt;
+    opt.shading = sim::Shading::phong;
+    opt.frame = f;
+    const sim::detail::PreparedScene ps = sim::detail::prepare(scene, opt);
+    std::vector<std::uint8_t> frame(static_cast<std::size_t>(ps.width * ps.height * Format::bytes), 0);
+    std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
+    for (const auto& o : ps.objects) {
+        std::vector<VertexScratch> scratch(o.positions.size());
+        RenderObject ro = o.render_object_for<Format>();
+        if (!floors) ro.highlight_floors = nullptr;
+        render(ro, ps.projection, ps.lights, RenderTarget<Format>{{frame.data(), ps.width, ps.height, ps.width * Format::bytes}, depth.data()},
+               scratch.data());
+    }
+    return frame;
+}
+}  // namespace
+
+// The N·L range phong_entry_range() gives entry e is the one Phong's runs read as e (PhongSpans::entry): at
+// both ends and one past each, for RGB565's ramp (10 bits) and a finer one (12).
+TEST(Ramp, PhongEntryRangesAreTheRunsEntries) {
+    auto check = [](auto format) {
+        using Format = decltype(format);
+        using Spans = detail::PhongSpans<Format, true, 1>;
+        for (int e = 0; e < ramp_entries<Format>; ++e) {
+            std::uint32_t lo = 0, hi = 0;
+            phong_entry_range<Format>(e, lo, hi);
+            ASSERT_EQ(Spans::entry(lo), static_cast<std::uint32_t>(e)) << e;
+            ASSERT_EQ(Spans::entry(hi), static_cast<std::uint32_t>(e)) << e;
+            if (lo > 0) {
+                ASSERT_EQ(Spans::entry(lo - 1), static_cast<std::uint32_t>(e - 1)) << e;
+            }
+            if (e + 1 < ramp_entries<Format>) {
+                ASSERT_EQ(Spans::entry(hi + 1), static_cast<std::uint32_t>(e + 1)) << e;
+            }
+        }
+    };
+    check(Rgb565{});
+    check(Rgb888{});
+}
+
+// Phong's highlight floors leave out only highlights that change nothing: every Phong object drawn with them
+// stores the same bytes as without, in every pixel format, over several frames of scenes with highlights
+// (RGB565's standard specular scene, the OLED's 4-bit grey, 8-bit RGB and grey through the lecture's
+// scenes); and on RGB565 most floors are above the power table's window, or they would save nothing.
+TEST(Ramp, HighlightFloorsDrawTheSamePixels) {
+    auto same = [](auto format, const char* file, int f) {
+        using Format = decltype(format);
+        const std::vector<std::uint8_t> with = draw_phong<Format>(file, f, true), without = draw_phong<Format>(file, f, false);
+        ASSERT_EQ(with.size(), without.size());
+        constexpr auto bytes = static_cast<std::size_t>(Format::bytes);
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < with.size(); i += bytes) differ += std::memcmp(&with[i], &without[i], bytes) != 0 ? 1u : 0u;
+        EXPECT_EQ(differ, 0u) << file << " in " << Format::name << ", frame " << f << ": pixels that differ";
+    };
+    for (int f : {0, 5, 11}) {
+        same(Rgb565{}, "standard_specular.toml", f);
+        same(Rgb565{}, "coarse_highlight.toml", f);
+        same(Grey4{}, "oled_turntable.toml", f);
+        same(Rgb888{}, "exponents.toml", f);
+        same(Grey8{}, "exponents.toml", f);
+    }
+    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/standard_specular.toml");
+    const sim::detail::PreparedScene ps = sim::detail::prepare(scene, {});
+    const RenderObject ro = ps.objects.at(0).render_object_for<Rgb565>();
+    ASSERT_NE(ro.highlight_floors, nullptr);
+    const detail::DirectionalPhong<1> model(*ro.material, ps.objects.at(0).ramp_light, true);
+    int raised = 0;
+    for (int e = 0; e < ramp_entries<Rgb565>; ++e) raised += ro.highlight_floors[e] > model.below ? 1 : 0;
+    std::printf("standard_specular.toml, RGB565: %d of %d entries' floors above the power table's window\n", raised, ramp_entries<Rgb565>);
+    EXPECT_GT(raised, ramp_entries<Rgb565> / 2);
 }

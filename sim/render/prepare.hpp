@@ -1,6 +1,7 @@
 // sim/render/prepare.hpp — a Scene turned into the fixed-point data glint's core draws (internal to sim/).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -36,8 +37,14 @@ struct PreparedObject {
     Real3 mv_translate{};
     LightSet<1> ramp_light;  // the scene's ambient and its one light, where has_ramp
     bool has_ramp = false;   // drawn through a colour ramp: Gouraud where ramp_applies(), Phong where phong_ramp_applies()
-    // The colour ramps built so far, one per pixel format (keyed by ramp_key<Format>'s address).
-    mutable std::vector<std::pair<const void*, std::vector<std::uint8_t>>> ramps;
+    // The colour ramps built so far, one per pixel format (keyed by ramp_key<Format>'s address), each with
+    // its highlight floors where Phong draws a highlight (else none).
+    struct Ramp {
+        const void* key;
+        std::vector<std::uint8_t> bytes;
+        std::vector<std::uint32_t> floors;
+    };
+    mutable std::vector<Ramp> ramps;
     MeshView view() const;
     glint::Shading core_shading() const;
     RenderObject render_object() const;  // what glint::render draws, without a colour ramp
@@ -54,14 +61,19 @@ RenderObject PreparedObject::render_object_for() const {
     RenderObject ro = render_object();
     if (!has_ramp) return ro;
     const void* key = &ramp_key<Format>;
-    for (const auto& [k, bytes] : ramps)
-        if (k == key) {
-            ro.ramp = bytes.data();
-            return ro;
+    auto found = std::find_if(ramps.begin(), ramps.end(), [key](const Ramp& r) { return r.key == key; });
+    if (found == ramps.end()) {
+        const auto r = std::make_unique<ColourRamp<Format>>(colour_ramp<Format>(material, ramp_light));
+        std::vector<std::uint32_t> floors;
+        if (ro.shading == glint::Shading::phong && material.has_specular() && material.model == SpecularModel::phong) {
+            const auto f = std::make_unique<HighlightFloors<Format>>(highlight_floors<Format>(material, ramp_light, *r));
+            floors.assign(std::begin(f->below), std::end(f->below));
         }
-    const auto r = std::make_unique<ColourRamp<Format>>(colour_ramp<Format>(material, ramp_light));
-    ramps.emplace_back(key, std::vector<std::uint8_t>(std::begin(r->bytes), std::end(r->bytes)));
-    ro.ramp = ramps.back().second.data();
+        ramps.push_back(Ramp{key, std::vector<std::uint8_t>(std::begin(r->bytes), std::end(r->bytes)), std::move(floors)});
+        found = ramps.end() - 1;
+    }
+    ro.ramp = found->bytes.data();
+    ro.highlight_floors = found->floors.empty() ? nullptr : found->floors.data();
     return ro;
 }
 

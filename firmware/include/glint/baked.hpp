@@ -73,6 +73,31 @@ constexpr const std::uint8_t* baked_ramp_at(int i, std::index_sequence<I...>) {
     return ramps[i];
 }
 
+// Phong's highlight floors (ramp.hpp) for the objects with a ramp, Phong shading and Phong's highlight:
+// one table per such object, next to its ramp.
+template <typename Scene>
+constexpr bool baked_has_floors(std::size_t i) {
+    const BakedObject& o = Scene::objects[i];
+    return Scene::features.phong_ramp && Scene::features.phong_specular && baked_has_ramp<Scene>(i) && o.shading == Shading::phong &&
+           o.material.has_specular() && o.material.model == SpecularModel::phong;
+}
+template <typename Scene, std::size_t I>
+inline constexpr HighlightFloors<typename Scene::format> baked_floors =
+    highlight_floors<typename Scene::format>(Scene::objects[I].material, Scene::lights, baked_ramp<Scene, baked_ramp_owner<Scene, I>()>);
+template <typename Scene, std::size_t I>
+constexpr const std::uint32_t* baked_floors_of() {
+    if constexpr (baked_has_floors<Scene>(I)) {
+        return baked_floors<Scene, I>.below;
+    } else {
+        return nullptr;
+    }
+}
+template <typename Scene, std::size_t... I>
+constexpr const std::uint32_t* baked_floors_at(int i, std::index_sequence<I...>) {
+    constexpr const std::uint32_t* floors[] = {baked_floors_of<Scene, I>()...};
+    return floors[i];
+}
+
 // Object i of a baked scene in pose f, as render() takes it.
 template <typename Scene>
 constexpr RenderObject baked_object(int i, int f) {
@@ -88,6 +113,8 @@ constexpr RenderObject baked_object(int i, int f) {
     ro.cull_backfaces = o.cull_backfaces;
     ro.perspective_correct = o.perspective_correct;
     if constexpr (Scene::features.gouraud_ramp || Scene::features.phong_ramp) ro.ramp = baked_ramp_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
+    if constexpr (Scene::features.phong_ramp && Scene::features.phong_specular)
+        ro.highlight_floors = baked_floors_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
     return ro;
 }
 }  // namespace detail

@@ -582,6 +582,10 @@ struct DirectionalPhong {
         // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
         return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
     }
+    // may_show()'s test of the bound alone, from its s (positive or not) and |v|².
+    [[gnu::always_inline]] static constexpr bool may_show_from(std::uint32_t below, std::int32_t sv, std::uint32_t vv) {
+        return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
+    }
     // R·V (26 fraction bits) from a positive s = R·V |v| and |v|² (at least 4 least_nn); Coarse: from
     // rsqrt31_coarse (within 2^-17).
     template <bool Coarse = false>

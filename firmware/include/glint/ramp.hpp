@@ -17,6 +17,13 @@
 //   - Phong (phong_ramp_applies: one directional light): a pixel where the highlight adds nothing has the
 //     colour Ia·ka + Ip·kd·(N·L), saturated: the entry for t = N·L, read per pixel (not interpolated, so
 //     saturating entries are right too), within the same 2^-(ramp_bits + 1) of the colour.
+//   - Highlight floors (Phong with a specular term, highlight_floors()): per entry, the least R·V whose
+//     highlight changes what the model stores anywhere in the entry's range of N·L, as the bound that
+//     DirectionalPhong::may_show() takes. A pixel below its entry's floor is read from the ramp, and stores
+//     exactly what the model with its highlight would: on RGB565 a highlight must add up to a level before a
+//     channel changes, and most of the power table's window (from x^n = 2^-15) adds less, so fewer pixels
+//     take the highlight's root and colour. Built once per object, light set and shininess: two binary
+//     searches per entry (at compile time for a baked scene). 4 bytes per entry.
 //   - Cost: the ramp is built once per object and light set (ramp_entries evaluations of three products),
 //     at compile time for a baked scene; per pixel a shift and a load.
 #pragma once
@@ -100,6 +107,80 @@ constexpr ColourRamp<Format> colour_ramp(const Material& m, const LightSet<MaxLi
         Format::store(r.bytes + static_cast<std::size_t>(i) * Format::bytes, colour);
     }
     return r;
+}
+
+// The N·L values (27 fraction bits, as Phong's runs form them: at most 1) that Phong's runs read as entry e
+// of a ramp: N·L + 2^11 >> (27 - ramp_bits) is e (PhongSpans::entry, render.hpp; test_raster checks the two
+// agree at every boundary).
+template <typename Format>
+constexpr void phong_entry_range(int e, std::uint32_t& lo, std::uint32_t& hi) {
+    constexpr int shift = 27 - ramp_bits<Format>;
+    const auto u = static_cast<std::uint32_t>(e);
+    lo = e == 0 ? 0 : (u << shift) - (1u << 11);
+    hi = e == ramp_entries<Format> - 1 ? 1u << 27 : ((u + 1) << shift) - (1u << 11) - 1;
+}
+
+// Phong's highlight floors (see the conventions): per ramp entry e, the bound `below` that
+// DirectionalPhong::may_show() compares with, for the least R·V whose highlight changes what the model
+// stores (run_colour, then Format::store) anywhere in the entry's range of N·L, never below the model's own
+// bound (the power table's window). Where the model stores one colour over the whole range, and it is the
+// entry's, a highlight below the floor stores that colour too (the model's colour grows with N·L and with
+// x^n, channel by channel, and so does every format's store): the pixels are those the model gives without
+// floors, bit for bit. An entry whose range the model stores in more than one colour, or in another than
+// the entry's, keeps the model's bound.
+template <typename Format>
+struct HighlightFloors {
+    std::uint32_t below[static_cast<std::size_t>(ramp_entries<Format>)] = {};
+};
+
+template <typename Format, int MaxLights>
+constexpr HighlightFloors<Format> highlight_floors(const Material& m, const LightSet<MaxLights>& lights, const ColourRamp<Format>& ramp) {
+    HighlightFloors<Format> f{};
+    const detail::DirectionalPhong<MaxLights> model(m, lights, true);
+    for (auto& b : f.below) b = model.below;
+    if (model.shininess == nullptr || model.below == 0 || lights.count != 1) return f;
+    using Bytes = std::uint8_t[Format::bytes];
+    auto stores = [&](std::uint32_t ndl, std::uint32_t x_n, const std::uint8_t* entry) {
+        Bytes c{};
+        Format::store(c, model.run_colour(ndl, x_n));
+        for (int k = 0; k < Format::bytes; ++k)
+            if (c[k] != entry[k]) return false;
+        return true;
+    };
+    // x^n (21 fraction bits) at R·V = rv (26 fraction bits), as run_power forms it.
+    auto power = [&](std::uint32_t rv) {
+        constexpr std::uint32_t one = std::uint32_t{1} << 26;
+        const auto x = static_cast<std::int32_t>(rv >= one ? one << 4 : rv << 4);
+        return static_cast<std::uint32_t>((*model.shininess)(q2_30::from_raw(x)).raw) << 6;
+    };
+    // The bound for R·V = r (26 fraction bits), as the model's constructor forms it from r0.
+    auto bound = [](std::uint64_t r) { return static_cast<std::uint32_t>((r * r - ((r * r) >> 12)) >> 28); };
+    const std::uint32_t never = bound((std::uint64_t{1} << 26) + (std::uint64_t{1} << 16));  // past any pixel's R·V
+    for (int e = 0; e < ramp_entries<Format>; ++e) {
+        const std::uint8_t* entry = ramp.bytes + static_cast<std::size_t>(e) * Format::bytes;
+        std::uint32_t lo = 0, hi = 0;
+        phong_entry_range<Format>(e, lo, hi);
+        if (!stores(lo, 0, entry) || !stores(hi, 0, entry)) continue;
+        // The least x^n that changes the entry at the range's top (the first to change).
+        std::uint32_t x_lo = 0, x_hi = std::uint32_t{1} << 21;
+        if (stores(hi, x_hi, entry)) {
+            f.below[e] = never;
+            continue;
+        }
+        while (x_hi - x_lo > 1) {  // stores(hi, x_lo), not stores(hi, x_hi)
+            const std::uint32_t mid = x_lo + (x_hi - x_lo) / 2;
+            (stores(hi, mid, entry) ? x_lo : x_hi) = mid;
+        }
+        // The least R·V whose x^n reaches it (power(2^26) = 2^21, x_hi at most that).
+        std::uint32_t r_lo = 0, r_hi = std::uint32_t{1} << 26;
+        while (r_hi - r_lo > 1) {  // power(r_hi) >= x_hi, power(r_lo) < x_hi
+            const std::uint32_t mid = r_lo + (r_hi - r_lo) / 2;
+            (power(mid) >= x_hi ? r_hi : r_lo) = mid;
+        }
+        const std::uint32_t b = bound(r_hi);
+        f.below[e] = b > model.below ? b : model.below;
+    }
+    return f;
 }
 
 }  // namespace glint

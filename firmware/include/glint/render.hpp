@@ -66,6 +66,10 @@ struct RenderObject {
     // Gouraud through a colour ramp (ramp.hpp): colour_ramp<Format>(*material, lights) in the target's
     // format, for an object where ramp_applies(); null: the colours interpolated channel by channel.
     const std::uint8_t* ramp = nullptr;
+    // Phong with a ramp and a highlight: highlight_floors<Format>(*material, lights, ramp) (ramp.hpp), the
+    // least R·V per entry whose highlight changes the entry's colour; null: every highlight the power table
+    // gives is drawn.
+    const std::uint32_t* highlight_floors = nullptr;
     Shading shading = Shading::gouraud;
     bool cull_backfaces = true;
     bool perspective_correct = false;
@@ -337,6 +341,10 @@ struct PhongSpans {
     int band;
     const typename Model::RunSteps* steps = nullptr;  // one light: the model along runs of pixels (Model::Run)
     const std::uint8_t* ramp = nullptr;               // with steps: the colour without a highlight, from N·L (ramp.hpp)
+    // With ramp: the highlight test's bound per entry (HighlightFloors), or the model's `below` for every
+    // entry (mask 0).
+    const std::uint32_t* floors = nullptr;
+    std::uint32_t floor_mask = 0;
     template <bool Test>
     [[gnu::noinline]] constexpr bool span(int row, int c0, int c1, [[maybe_unused]] std::uint16_t* z,
                                           [[maybe_unused]] const std::uint32_t (&start)[M], [[maybe_unused]] const std::uint32_t (&step)[M]) const {
@@ -429,6 +437,9 @@ struct PhongSpans {
                     if constexpr (Spec) {
                         if ((Lit || static_cast<std::int32_t>(a) > 0) && i >= next) {
                             if constexpr (coarse) ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // the test's and the highlight's: fine, 27 bits
+                            // The bound: the floor of the pixel's entry (HighlightFloors), else the model's.
+                            std::uint32_t bound = below;
+                            if constexpr (Ramp) bound = floors[entry(ndl) & floor_mask];
                             // The view's values at i (at()'s Horner forms), only where the pixel is tested.
                             const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);
                             if (vv < (Model::least_nn << 2)) return pixel_run(p, run, i, c, row);
@@ -437,10 +448,10 @@ struct PhongSpans {
                             const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
                             std::int32_t sv = 0;
                             next = i + 1;
-                            if (Model::may_show(below, ndl, h, rn, nv, vv, lv, sv)) {
+                            if (Model::may_show(bound, ndl, h, rn, nv, vv, lv, sv)) {
                                 if (highlight(p, ndl, sv, vv)) return;
-                            } else {
-                                next += skip(sv, vv);
+                            } else if (!Ramp || bound == below || !Model::may_show_from(below, sv, vv)) {
+                                next += skip(sv, vv);  // (not where only the entry's floor failed: skip() would give 0)
                             }
                             if constexpr (coarse) ndl <<= 2;  // (exact: the entry as from 29 bits)
                         }
@@ -922,7 +933,11 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                                 steps.lip = model.growth(n, q, gn, gq);
                             }
                             shade.steps = &steps;
-                            if (phong_ramp) shade.ramp = obj.ramp;
+                            if (phong_ramp) {
+                                shade.ramp = obj.ramp;
+                                shade.floors = obj.highlight_floors != nullptr ? obj.highlight_floors : &model.below;
+                                shade.floor_mask = obj.highlight_floors != nullptr ? ~0u : 0u;
+                            }
                         }
                         // The box is measured already (and narrow, with an area): the 32-bit walk directly.
                         detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, box, nullptr, window, depth, shade);
