@@ -234,7 +234,8 @@ TEST(Features, FaceNormalsAgreeWithThePlanesOfTheTransformedPositions) {
 // illuminate() under directional lights without a highlight has its own form on the raw integers
 // (illumination.hpp): the same colours as the general form, exactly, over random normals (unit and not),
 // materials, intensities up to 32 and one to four lights, positional ones among them (left out: they add
-// nothing, so the general form is given the directional ones only).
+// nothing, so the general form is given the directional ones only), and illuminate() with every feature
+// takes that form at run time for such lights and materials.
 TEST(Features, DiffuseDirectionalIlluminationEqualsTheGeneralForm) {
     constexpr Features diffuse{.point_lights = false, .spot_lights = false, .attenuation = false, .phong_specular = false,
                                .blinn_specular = false};
@@ -268,8 +269,12 @@ TEST(Features, DiffuseDirectionalIlluminationEqualsTheGeneralForm) {
         m.ka = {u1_15::from_raw(raw16(32768)), u1_15::from_raw(raw16(32768)), u1_15::from_raw(raw16(32768))};
         m.kd = {u1_15::from_raw(raw16(65535)), u1_15::from_raw(raw16(65535)), u1_15::from_raw(raw16(65535))};
         const SurfacePoint<q2_30> p{{}, dir(i % 3 == 0 ? uni(0.2, 1.9) : 1)};
-        const Rgb<u1_15> a = illuminate<diffuse>(p, Vec3<q16_16>{}, m, all), b = illuminate<all_features>(p, Vec3<q16_16>{}, m, directional);
+        // (The general form itself: illuminate() takes the diffuse one at run time here too.)
+        const Vec3<q2_30> n = is_unit(p.normal) ? p.normal : normalize(p.normal);
+        const Rgb<u1_15> a = illuminate<diffuse>(p, Vec3<q16_16>{}, m, all),
+                         b = detail::illuminate_general<all_features>(p, n, Vec3<q16_16>{}, m, directional);
         ASSERT_EQ(a, b) << "case " << i;
+        ASSERT_EQ(illuminate<all_features>(p, Vec3<q16_16>{}, m, directional), b) << "case " << i;
         lit += a != illuminate<all_features>(SurfacePoint<q2_30>{{}, {}}, Vec3<q16_16>{}, m, directional);
     }
     EXPECT_GT(lit, 100000);  // most cases are lit, not ambient alone

@@ -642,52 +642,48 @@ struct DirectionalPhong {
 
 }  // namespace detail
 
-// Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
-// (features.hpp); Dir and MaxLights are deduced.
-// UnitNormal: the caller knows s.normal is unit (is_unit, vec3.hpp), and no normalisation is compiled in.
-template <Features F = all_features, bool UnitNormal = false, typename Dir, int MaxLights>
-constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
-                                const LightSet<MaxLights>& lights) {
+namespace detail {
+// illuminate() under directional lights without a highlight: the general form's terms with x^n = 0 and a
+// scale of 1, written on the raw integers with the same roundings (test_features checks both give the same
+// colours), which GCC compiles to far less code than the general form with those constants folded in, and
+// which needs no eye vector. n: the surface normal, unit (normalised already); positional lights add nothing.
+// (Inlined: in a baked image its material and lights are constants, and most of it folds away.)
+template <int MaxLights>
+[[gnu::always_inline]] constexpr Rgb<u1_15> illuminate_diffuse(const Vec3<q2_30>& n, const Material& m, const LightSet<MaxLights>& lights) {
+    std::uint32_t a[3];
+#pragma GCC unroll 3
+    for (std::size_t c = 0; c < 3; ++c) a[c] = (std::uint32_t{lights.ambient[c].raw} * m.ka[c].raw + 2) >> 2;  // mul<u8_24>
+    const int count = lights.count < MaxLights ? lights.count : MaxLights;
+    for (int i = 0; i < count; ++i) {
+        const Light& light = lights.light[static_cast<unsigned>(i)];
+        if (light.type != LightType::directional) continue;  // not compiled in: adds nothing
+        const std::int32_t ndl = dot(n, light.direction).raw;
+        if (ndl <= 0) continue;
+        const std::uint32_t nd = (static_cast<std::uint32_t>(ndl) + 16384u) >> 15;  // convert<u1_15>, saturated below
+        const std::uint32_t nd16 = nd > 65535u ? 65535u : nd;
+#pragma GCC unroll 3
+        for (std::size_t c = 0; c < 3; ++c) {
+            const std::uint32_t surface = (m.kd[c].raw * nd16 + 16384u) >> 15;             // mul<u1_15>
+            const std::uint32_t scaled = surface > 65535u ? 65535u : surface;
+            const std::uint64_t sum = std::uint64_t{a[c]} + ((scaled * light.intensity[c].raw + 2u) >> 2);  // mul<u8_24>, +
+            a[c] = sum > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(sum);
+        }
+    }
+    Rgb<u1_15> out{};
+#pragma GCC unroll 3
+    for (std::size_t c = 0; c < 3; ++c) out[c] = u1_15::from_raw(static_cast<std::uint16_t>(a[c] >= (1u << 24) ? 32768u : (a[c] + 256u) >> 9));
+    return out;
+}
+
+// The general form of illuminate(), with the normal n as illuminate() made it (s.normal, normalised unless
+// unit already).
+template <Features F, typename Dir, int MaxLights>
+constexpr Rgb<u1_15> illuminate_general(const SurfacePoint<Dir>& s, const Vec3<Dir>& n, const Vec3<q16_16>& eye, const Material& m,
+                                        const LightSet<MaxLights>& lights) {
     Rgb<u8_24> acc{};
     // The channel loops unrolled: each index then names its member (Rgb's operator[] is a choice otherwise).
 #pragma GCC unroll 3
     for (std::size_t c = 0; c < 3; ++c) acc[c] = mul<u8_24>(lights.ambient[c], m.ka[c]);
-
-    // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
-    // used as they are (is_unit: one dot product instead of a normalisation).
-    Vec3<Dir> n = s.normal;
-    if constexpr (!UnitNormal) {
-        if (!is_unit(s.normal)) n = normalize(s.normal);
-    }
-    if constexpr (std::is_same_v<Dir, q2_30> && !F.specular() && !F.point_lights && !F.spot_lights) {
-        // Directional lights and no highlight: the terms below with x^n = 0 and a scale of 1, written on the raw
-        // integers with the same roundings (test_features checks both give the same colours), which GCC
-        // compiles to far less code than the general form with those constants folded in.
-        std::uint32_t a[3];
-#pragma GCC unroll 3
-        for (std::size_t c = 0; c < 3; ++c) a[c] = (std::uint32_t{lights.ambient[c].raw} * m.ka[c].raw + 2) >> 2;  // mul<u8_24>
-        const int count = lights.count < MaxLights ? lights.count : MaxLights;
-        for (int i = 0; i < count; ++i) {
-            const Light& light = lights.light[static_cast<unsigned>(i)];
-            if (light.type != LightType::directional) continue;  // not compiled in: adds nothing
-            const std::int32_t ndl = dot(n, light.direction).raw;
-            if (ndl <= 0) continue;
-            const std::uint32_t nd = (static_cast<std::uint32_t>(ndl) + 16384u) >> 15;  // convert<u1_15>, saturated below
-            const std::uint32_t nd16 = nd > 65535u ? 65535u : nd;
-#pragma GCC unroll 3
-            for (std::size_t c = 0; c < 3; ++c) {
-                const std::uint32_t surface = (m.kd[c].raw * nd16 + 16384u) >> 15;             // mul<u1_15>
-                const std::uint32_t scaled = surface > 65535u ? 65535u : surface;
-                const std::uint64_t sum = std::uint64_t{a[c]} + ((scaled * light.intensity[c].raw + 2u) >> 2);  // mul<u8_24>, +
-                a[c] = sum > 0xFFFFFFFFu ? 0xFFFFFFFFu : static_cast<std::uint32_t>(sum);
-            }
-        }
-        Rgb<u1_15> out{};
-#pragma GCC unroll 3
-        for (std::size_t c = 0; c < 3; ++c)
-            out[c] = u1_15::from_raw(static_cast<std::uint16_t>(a[c] >= (1u << 24) ? 32768u : (a[c] + 256u) >> 9));
-        return out;
-    }
     if (!is_zero(n)) {
         // The eye vector only matters for the specular term.
         Vec3<Dir> view{};
@@ -696,7 +692,7 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
         const int count = lights.count < MaxLights ? lights.count : MaxLights;
         for (int i = 0; i < count; ++i) {
             const Light& light = lights.light[static_cast<unsigned>(i)];
-            const detail::LightTerms t = detail::light_terms<F>(light, s.position, n, view, has_view, m);
+            const LightTerms t = light_terms<F>(light, s.position, n, view, has_view, m);
             if (!t.lit || t.scale.raw == 0) continue;
 #pragma GCC unroll 3
             for (std::size_t c = 0; c < 3; ++c) {
@@ -713,6 +709,35 @@ constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& 
         out[c] = acc[c] >= convert<u8_24>(u1_15::one()) ? u1_15::one() : convert<u1_15>(acc[c]);
     }
     return out;
+}
+}  // namespace detail
+
+// Intensity reflected toward the eye at point s, per channel in [0, 1]. F: the features compiled in
+// (features.hpp); Dir and MaxLights are deduced.
+// UnitNormal: the caller knows s.normal is unit (is_unit, vec3.hpp), and no normalisation is compiled in.
+template <Features F = all_features, bool UnitNormal = false, typename Dir, int MaxLights>
+constexpr Rgb<u1_15> illuminate(const SurfacePoint<Dir>& s, const Vec3<q16_16>& eye, const Material& m,
+                                const LightSet<MaxLights>& lights) {
+    // Normals that arrive unit length (transformed and normalised by the caller, as the renderer's are) are
+    // used as they are (is_unit: one dot product instead of a normalisation).
+    Vec3<Dir> n = s.normal;
+    if constexpr (!UnitNormal) {
+        if (!is_unit(s.normal)) n = normalize(s.normal);
+    }
+    // Directional lights and no highlight: detail::illuminate_diffuse, where the features leave nothing else,
+    // and at run time where the material has no highlight and every light is directional (a Gouraud vertex
+    // through a colour ramp, a flat triangle of a diffuse material), unless size comes first (an image baked
+    // with more features than that pays for the choice in flash: some 400 bytes on Cortex-M3).
+    if constexpr (std::is_same_v<Dir, q2_30> && !F.specular() && !F.point_lights && !F.spot_lights) {
+        return detail::illuminate_diffuse(n, m, lights);
+    } else {
+        if constexpr (std::is_same_v<Dir, q2_30> && !detail::optimise_size) {
+            bool diffuse = !m.has_specular();
+            for (int i = 0; i < lights.count && i < MaxLights && diffuse; ++i) diffuse = lights.light[static_cast<unsigned>(i)].type == LightType::directional;
+            if (diffuse) return detail::illuminate_diffuse(n, m, lights);
+        }
+        return detail::illuminate_general<F>(s, n, eye, m, lights);
+    }
 }
 
 }  // namespace glint
