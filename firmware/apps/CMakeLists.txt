@@ -44,7 +44,9 @@ if(fits AND scene_microbit_sphere)
 endif()
 
 # bench_<name>   the benchmark on mps2-an385 (Cortex-M3, or ARMv6-M code on it): instructions per frame of the
-#                baked scenes in GLINT_BENCH_SCENES (name=header;...), GLINT_BENCH_FRAMES frames each, at -O2;
+#                baked scenes in GLINT_BENCH_SCENES (name=header;...), GLINT_BENCH_FRAMES frames each, at -O3
+#                (built for speed: fewer instructions than -O2 in every standard configuration on both cores,
+#                some 3 KB more code; glint's size is checked apart, at -Os, tests/firmware);
 #                bench_<name>_band16 the same in bands of 16 rows.
 set(GLINT_BENCH_SCENES "" CACHE STRING "baked scenes to build benchmark images of: name=/path/to/header.hpp;...")
 set(GLINT_BENCH_FRAMES 3 CACHE STRING "frames each benchmark image draws")
@@ -54,7 +56,7 @@ if(fits)
     string(REPLACE "=" ";" parts "${entry}")
     list(GET parts 0 name)
     list(GET parts 1 header)
-    set(bench SOURCES bench.cpp ../boards/common/systick.cpp SCENE_HEADER ${header} SCENE_NAME ${name} OPTIONS -O2)
+    set(bench SOURCES bench.cpp ../boards/common/systick.cpp SCENE_HEADER ${header} SCENE_NAME ${name} OPTIONS -O3)
     glint_board_image(TARGET bench_${name} BOARD mps2-an385 ${bench} DEFINITIONS GLINT_BENCH_FRAMES=${GLINT_BENCH_FRAMES})
     glint_board_image(TARGET bench_${name}_band16 BOARD mps2-an385 ${bench}
                       DEFINITIONS GLINT_BENCH_FRAMES=${GLINT_BENCH_FRAMES} GLINT_BENCH_BAND=16)
