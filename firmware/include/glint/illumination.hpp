@@ -579,10 +579,10 @@ struct DirectionalPhong {
         opaque(d);
         const auto nvn = static_cast<std::int32_t>(static_cast<std::uint32_t>(hi(nv, r)) << h);
         sv = static_cast<std::int32_t>(mul_wide(d, nvn) >> 24) - lv;
-        // R·V >= r0 (26 fraction bits) is s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
-        return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
+        return may_show_from(below, sv, vv);
     }
-    // may_show()'s test of the bound alone, from its s (positive or not) and |v|².
+    // may_show()'s test of its bound, from its s (positive or not) and |v|²: R·V >= r0 (26 fraction bits) is
+    // s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
     [[gnu::always_inline]] static constexpr bool may_show_from(std::uint32_t below, std::int32_t sv, std::uint32_t vv) {
         return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
     }

@@ -110,7 +110,7 @@ constexpr ColourRamp<Format> colour_ramp(const Material& m, const LightSet<MaxLi
 }
 
 // The N·L values (27 fraction bits, as Phong's runs form them: at most 1) that Phong's runs read as entry e
-// of a ramp: N·L + 2^11 >> (27 - ramp_bits) is e (PhongSpans::entry, render.hpp; test_raster checks the two
+// of a ramp: N·L + 2^11 >> (27 - ramp_bits) is e (PhongSpans::entry, render.hpp; test_features checks the two
 // agree at every boundary).
 template <typename Format>
 constexpr void phong_entry_range(int e, std::uint32_t& lo, std::uint32_t& hi) {
