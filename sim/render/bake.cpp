@@ -280,7 +280,8 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
           << ",\n          "
           << (material_table[i].empty() ? "nullptr" : "&" + n + "_data::" + material_table[i]) << ", glint::SpecularModel::"
           << (o.material.model == SpecularModel::phong ? "phong" : "blinn_phong") << "},\n         " << shading_name(o.core_shading()) << ", "
-          << (o.desc->cull_backfaces ? "true" : "false") << ", " << (o.desc->perspective_correct ? "true" : "false") << "},\n";
+          << (o.desc->cull_backfaces ? "true" : "false") << ", " << (o.desc->perspective_correct ? "true" : "false") << ", "
+          << (o.material.has_specular() ? "true" : "false") << "},\n";
     }
     h << "    };\n    static constexpr int max_vertices = " << max_vertices << ";\n";
 

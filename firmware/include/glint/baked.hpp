@@ -28,6 +28,9 @@ struct BakedObject {
     Shading shading = Shading::gouraud;
     bool cull_backfaces = true;
     bool perspective_correct = false;
+    // material.has_specular(), as the baker knew it: a constant where the compiler cannot compare the table's
+    // address with null (GCC with -fsanitize=null, where an object may sit at address 0).
+    bool highlight = false;
 };
 
 struct BakedPose {
@@ -79,7 +82,7 @@ template <typename Scene>
 constexpr bool baked_has_floors(std::size_t i) {
     const BakedObject& o = Scene::objects[i];
     return Scene::features.phong_ramp && Scene::features.phong_specular && baked_has_ramp<Scene>(i) && o.shading == Shading::phong &&
-           o.material.has_specular() && o.material.model == SpecularModel::phong;
+           o.highlight && o.material.model == SpecularModel::phong;
 }
 template <typename Scene, std::size_t I>
 inline constexpr HighlightFloors<typename Scene::format> baked_floors =

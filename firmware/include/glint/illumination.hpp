@@ -161,9 +161,17 @@ struct DirectionalPhong {
     std::uint32_t r0_margin = 0;
 
     constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool with_specular)
-        : count(ls.count < MaxLights ? ls.count : MaxLights), shininess(with_specular && m.has_specular() ? m.shininess : nullptr) {
+        : DirectionalPhong(m, ls, with_specular && m.has_specular(), 0) {}
+    // The model with m's highlight, m.has_specular() known (not tested: in a constant expression GCC with
+    // -fsanitize=null cannot compare the table's address with null).
+    struct KnownHighlight {};
+    constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, KnownHighlight) : DirectionalPhong(m, ls, true, 0) {}
+
+  private:
+    constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool specular, int)
+        : count(ls.count < MaxLights ? ls.count : MaxLights), shininess(specular ? m.shininess : nullptr) {
         for (std::size_t c = 0; c < 3; ++c) ambient[c] = (std::uint64_t{ls.ambient[c].raw} * m.ka[c].raw << (colour_frac - 26)) + (std::uint64_t{1} << 31);
-        if (shininess != nullptr) {
+        if (specular) {
             const std::int64_t zero_from = (std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift);  // q2_30
             if (zero_from > 0) {
                 const auto r0 = static_cast<std::uint64_t>(zero_from >> 4);
@@ -184,6 +192,7 @@ struct DirectionalPhong {
         }
     }
 
+  public:
     // Hides what the compiler knows of x's range, at no cost: GCC 12 forms a signed 32 x 32-bit product
     // whose one operand it knows non-negative as UMULL plus a correction for the other's sign (three
     // instructions on Cortex-M3 where SMULL is one). Not on ARMv6-M, whose products from 16-bit halves

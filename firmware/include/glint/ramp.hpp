@@ -133,12 +133,14 @@ struct HighlightFloors {
     std::uint32_t below[static_cast<std::size_t>(ramp_entries<Format>)] = {};
 };
 
+// m must have a highlight (Material::has_specular: ks not 0 and a shininess table).
 template <typename Format, int MaxLights>
 constexpr HighlightFloors<Format> highlight_floors(const Material& m, const LightSet<MaxLights>& lights, const ColourRamp<Format>& ramp) {
     HighlightFloors<Format> f{};
-    const detail::DirectionalPhong<MaxLights> model(m, lights, true);
+    using Model = detail::DirectionalPhong<MaxLights>;
+    const Model model(m, lights, typename Model::KnownHighlight{});
     for (auto& b : f.below) b = model.below;
-    if (model.shininess == nullptr || model.below == 0 || lights.count != 1) return f;
+    if (model.below == 0 || lights.count != 1) return f;
     using Bytes = std::uint8_t[Format::bytes];
     auto stores = [&](std::uint32_t ndl, std::uint32_t x_n, const std::uint8_t* entry) {
         Bytes c{};
