@@ -1,8 +1,10 @@
 // Whole images: every example scene in every shading mode, fixed point against the double reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -53,6 +55,56 @@ TEST(Images, EveryExampleSceneInEveryShadingModeMatchesTheReference) {
     char tail[120];
     std::snprintf(tail, sizeof tail, "\n  worst: max %.0f LSB, lowest PSNR %.2f dB (bounds asserted: 1 LSB, 55 dB)", worst, worst_psnr);
     glint::test::report("images", table + tail);
+}
+
+// The same comparison in the scene's own pixel format, what a panel shows: the fixed-point frame as stored
+// against the reference's exact colour rounded to the format (RGB565, 4- and 8-bit grey), within one level of
+// the format per channel everywhere, for every example scene in such a format and every shading mode, and few
+// pixels different at all (rounding the same colour a hair apart). Prints the share that differ.
+TEST(Images, EveryExampleSceneInItsPixelFormatIsWithinALevelOfTheReference) {
+    std::string table = "Example scenes in their own pixel format, fixed point vs the reference rounded to it (levels):";
+    int scenes = 0;
+    for (const std::string& path : example_scenes()) {
+        const Scene scene = load_scene(path);
+        if (scene.format == PixelFormat::rgb888) continue;
+        ++scenes;
+        // Levels per channel of the format (8-bit values are level * 255 / levels, rounded).
+        const int levels[3] = {scene.format == PixelFormat::rgb565 ? 31 : scene.format == PixelFormat::grey4 ? 15 : 255,
+                               scene.format == PixelFormat::rgb565 ? 63 : scene.format == PixelFormat::grey4 ? 15 : 255,
+                               scene.format == PixelFormat::rgb565 ? 31 : scene.format == PixelFormat::grey4 ? 15 : 255};
+        for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
+            RenderOptions opt;
+            opt.shading = mode;
+            const Image fixed = render_fixed(scene, opt), reference = render_reference(scene, opt);
+            ASSERT_EQ(fixed.pixels.size(), reference.pixels.size());
+            std::size_t covered = 0, differ = 0;
+            int worst = 0;
+            for (std::size_t i = 0; i < fixed.covered.size(); ++i) {
+                if (!fixed.covered[i]) continue;
+                ++covered;
+                bool d = false;
+                for (std::size_t k = 0; k < 3; ++k) {
+                    auto level = [&](std::uint8_t v) { return static_cast<int>(std::lround(v * levels[k] / 255.0)); };
+                    const int e = std::abs(level(fixed.pixels[3 * i + k]) - level(reference.pixels[3 * i + k]));
+                    worst = std::max(worst, e);
+                    d = d || e != 0;
+                }
+                differ += d ? 1 : 0;
+            }
+            char row[200];
+            std::snprintf(row, sizeof row, "\n  %-24s %-8s max %d level(s)  differ %6.2f %% of %zu pixels", std::filesystem::path(path).filename().c_str(),
+                          mode == Shading::flat ? "flat" : mode == Shading::gouraud ? "Gouraud" : "Phong", worst, 100.0 * static_cast<double>(differ) / static_cast<double>(covered),
+                          covered);
+            table += row;
+            EXPECT_LE(worst, 1) << path << " " << (mode == Shading::flat ? "flat" : mode == Shading::gouraud ? "Gouraud" : "Phong");
+            // Rounding a hair apart, not a bias: at most 3 % differ anywhere (a store that truncated would
+            // move about half).
+            EXPECT_LE(static_cast<double>(differ), 0.03 * static_cast<double>(covered)) << path;
+            EXPECT_GT(covered, 1000u) << path;
+        }
+    }
+    EXPECT_GE(scenes, 5);
+    glint::test::report("images_in_format", table);
 }
 
 TEST(Images, RenderingIsDeterministicAcrossFrames) {
