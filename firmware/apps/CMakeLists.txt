@@ -45,8 +45,7 @@ endif()
 
 # bench_<name>   the benchmark on mps2-an385 (Cortex-M3, or ARMv6-M code on it): instructions per frame of the
 #                baked scenes in GLINT_BENCH_SCENES (name=header;...), GLINT_BENCH_FRAMES frames each, at -O3
-#                (built for speed: fewer instructions than -O2 in every standard configuration on both cores,
-#                some 3 KB more code; glint's size is checked apart, at -Os, tests/firmware);
+#                (built for speed; glint's size is checked apart, at -Os, tests/firmware);
 #                bench_<name>_band16 the same in bands of 16 rows.
 set(GLINT_BENCH_SCENES "" CACHE STRING "baked scenes to build benchmark images of: name=/path/to/header.hpp;...")
 set(GLINT_BENCH_FRAMES 3 CACHE STRING "frames each benchmark image draws")

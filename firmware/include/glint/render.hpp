@@ -451,7 +451,9 @@ struct PhongSpans {
                             if (Model::may_show(bound, ndl, h, rn, nv, vv, lv, sv)) {
                                 if (highlight(p, ndl, sv, vv)) return;
                             } else if (!Ramp || bound == below || !Model::may_show_from(below, sv, vv)) {
-                                next += skip(sv, vv);  // (not where only the entry's floor failed: skip() would give 0)
+                                // (Not where only the entry's floor failed: skip() would give 0 there, after its root,
+                                // which costs more than this test: M0+ bench_phong +0.29 M without it.)
+                                next += skip(sv, vv);
                             }
                             if constexpr (coarse) ndl <<= 2;  // (exact: the entry as from 29 bits)
                         }
