@@ -241,30 +241,38 @@ bool reflection(const double (&n_raw)[3], const double (&p_raw)[3], const double
 
 }  // namespace
 
-// One light: DirectionalPhong's runs (the dot products as polynomials in the pixel's index, exact at the
-// run's first pixel) against the model at each pixel from that pixel's vectors, over runs of 16 pixels whose
-// normals turn by up to 60 degrees and shorten to half (as between a triangle's corners), at positions read
-// at 2^28 to 2^30 per component (as the renderer reads them; 2^25: below the runs' range, the per-pixel
-// model), for n = 1, 32 and 1000 and highlights. Colours within 1, 5 and 12 units of u1_15 (at n = 1000 a
-// 700th of an 8-bit level); diffuse pixels' N·L within 2^-20, and as the walk forms it: from the coarse root
-// (run_ndl<true>, the pixels read from the ramp) within 2^-17, by the series where |n|² is within 1/16 of 1
-// (series_root, in either form) within 2^-17 too, refined (the tested pixels) within 2^-20.
-TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
-    std::mt19937 rng(23);
-    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-    const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
-    auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
-    int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0;
-    const int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
+namespace {
+
+// What check_runs() measured.
+struct RunCheck {
+    int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0, near_unit = 0;
     double worst_ndl = 0, worst_coarse = 0, worst_refined = 0, worst_series = 0;
-    int near_unit = 0;
     std::uint32_t most_coarse = 0;  // coarse N·L is not clamped to 1 (2^27)
+};
+
+// One light: DirectionalPhong's runs (the dot products as polynomials in the pixel's index, exact at the
+// run's first pixel) against the model at each pixel from that pixel's vectors, for the exponents n[k] by
+// turns, each pixel's colour within bound[k] units of u1_15. Short runs (16 pixels): normals turning by up
+// to 60 degrees and shortening to half (as between a triangle's corners), at positions read at 2^28 to 2^30
+// per component (as the renderer reads them; 2^25: below the runs' range, the per-pixel model). Long runs
+// (64, RunSteps::length): unit normals turning by up to some 25 degrees at positions read near 2^30, where
+// the renderer takes them. Normals near the half-way vector half the time (highlights).
+void check_runs(std::uint32_t seed, std::uint32_t length, const int (&exponents)[3], const int (&bound)[3], RunCheck& out) {
+    using Model = detail::DirectionalPhong<1>;
+    const bool long_runs = length == Model::long_run;
+    std::mt19937 rng(seed);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const PowerTable<> tables[] = {sim::power_table_at_run_time(exponents[0]), sim::power_table_at_run_time(exponents[1]),
+                                   sim::power_table_at_run_time(exponents[2])};
+    auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
+    auto& [worst, pixels, highlights, exact, diffuse, near_unit, worst_ndl, worst_coarse, worst_refined, worst_series, most_coarse] = out;
     for (int t = 0; t < 40000; ++t) {
         double l[3];
         unit(l);
         const OneLight scene = one_light(l, tables[t % 3]);
         const Material& m = scene.material;
-        const detail::DirectionalPhong<1> model(m, scene.lights, true);
+        const Model model(m, scene.lights, true);
+        ASSERT_TRUE(!long_runs || model.long_highlight) << "long runs at n = " << exponents[t % 3];
         // The run's ends: normals near the half-way vector half the time (highlights), positions anywhere.
         double n0[3], n1[3], p0[3], p1[3];
         unit(n0);
@@ -273,25 +281,26 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
             const double r = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
             for (double& c : n0) c /= r;
         }
-        for (int k = 0; k < 3; ++k) n1[k] = n0[k] + uni(-0.6, 0.6);
-        const double r1 = std::sqrt(n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]), len1 = uni(0.5, 1);
+        for (int k = 0; k < 3; ++k) n1[k] = n0[k] + (long_runs ? uni(-0.25, 0.25) : uni(-0.6, 0.6));
+        const double r1 = std::sqrt(n1[0] * n1[0] + n1[1] * n1[1] + n1[2] * n1[2]), len1 = long_runs ? 1 : uni(0.5, 1);
         for (double& c : n1) c *= len1 / r1;
-        const double scale = std::ldexp(1.0, t % 7 == 0 ? 25 : 28 + t % 3) * 0.9;  // 2^25: the per-pixel model
+        const double scale = std::ldexp(1.0, long_runs ? 30 : t % 7 == 0 ? 25 : 28 + t % 3) * 0.9;  // 2^25: the per-pixel model
         unit(p0);
         p0[2] = -std::abs(p0[2]) - 0.3;
         for (int k = 0; k < 3; ++k) p1[k] = p0[k] + uni(-0.05, 0.05);
         std::int32_t n[3], gn[3], p[3], gp[3];
         for (int k = 0; k < 3; ++k) {
             n[k] = static_cast<std::int32_t>(std::lround(n0[k] * (1 << 30)));
-            gn[k] = static_cast<std::int32_t>(std::lround((n1[k] - n0[k]) * (1 << 30) / 15));
+            gn[k] = static_cast<std::int32_t>(std::lround((n1[k] - n0[k]) * (1 << 30) / (length - 1)));
             p[k] = static_cast<std::int32_t>(std::lround(p0[k] / 1.5 * scale));
-            gp[k] = static_cast<std::int32_t>(std::lround((p1[k] - p0[k]) / 1.5 * scale / 15));
+            gp[k] = static_cast<std::int32_t>(std::lround((p1[k] - p0[k]) / 1.5 * scale / (length - 1)));
         }
-        typename detail::DirectionalPhong<1>::RunSteps st;
+        Model::RunSteps st;
         model.run_steps(st, gn, gp);
-        typename detail::DirectionalPhong<1>::Run run{};
+        st.length = length;
+        Model::Run run{};
         model.start_run(run, st, n, p);
-        for (std::uint32_t i = 0; i < 16; ++i) {
+        for (std::uint32_t i = 0; i < length; ++i) {
             std::int32_t ni[3], pi[3];
             for (int k = 0; k < 3; ++k) {
                 ni[k] = n[k] + static_cast<std::int32_t>(i) * gn[k];
@@ -346,17 +355,59 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
             }
         }
     }
-    std::printf("Phong runs: %d pixels (%d with a highlight, %d lit, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
-                "for n = 1 / 32 / 1000; N·L within %.2e (coarse: %.2e, by the series at %d pixels near unit length: %.2e, refined: %.2e)\n",
-                pixels, highlights, diffuse, exact, worst[0], worst[1], worst[2], worst_ndl, worst_coarse, near_unit, worst_series, worst_refined);
-    EXPECT_GT(highlights, 20000);
-    EXPECT_GT(diffuse, 100000);
-    EXPECT_GT(near_unit, 20000);
-    EXPECT_LE(worst_ndl, std::ldexp(1.0, -20));
-    EXPECT_LE(worst_refined, std::ldexp(1.0, -20));
-    EXPECT_LE(worst_coarse, std::ldexp(1.0, -17));  // a 128th of a ramp entry (RGB565: 2^-10 wide)
-    EXPECT_LE(worst_series, std::ldexp(1.0, -17));
-    EXPECT_LT(most_coarse, (1u << 27) + (1u << 17) - (1u << 11));  // (N·L = 1 itself: the next test)
+}
+
+void print_runs(const char* what, const RunCheck& r, const int (&exponents)[3]) {
+    std::printf("Phong %s runs: %d pixels (%d with a highlight, %d lit, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
+                "for n = %d / %d / %d; N·L within %.2e (coarse: %.2e, by the series at %d pixels near unit length: %.2e, refined: %.2e)\n",
+                what, r.pixels, r.highlights, r.diffuse, r.exact, r.worst[0], r.worst[1], r.worst[2], exponents[0], exponents[1], exponents[2],
+                r.worst_ndl, r.worst_coarse, r.near_unit, r.worst_series, r.worst_refined);
+}
+
+}  // namespace
+
+// Short runs, n = 1, 32 and 1000: colours within 1, 5 and 12 units of u1_15 (at n = 1000 a tenth of an
+// 8-bit level); diffuse pixels' N·L within 2^-20, and as the walk forms it: from the coarse root
+// (run_ndl<true>, the pixels read from the ramp) within 2^-17, by the series where |n|² is within 1/16 of 1
+// (series_root, in either form) within 2^-17 too, refined (the tested pixels) within 2^-20.
+TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
+    constexpr int exponents[3] = {1, 32, 1000};
+    constexpr int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
+    RunCheck r;
+    check_runs(23, detail::DirectionalPhong<1>::short_run, exponents, bound, r);
+    print_runs("short", r, exponents);
+    EXPECT_GT(r.highlights, 20000);
+    EXPECT_GT(r.diffuse, 100000);
+    EXPECT_GT(r.near_unit, 20000);
+    EXPECT_LE(r.worst_ndl, std::ldexp(1.0, -20));
+    EXPECT_LE(r.worst_refined, std::ldexp(1.0, -20));
+    EXPECT_LE(r.worst_coarse, std::ldexp(1.0, -17));  // a 128th of a ramp entry (RGB565: 2^-10 wide)
+    EXPECT_LE(r.worst_series, std::ldexp(1.0, -17));
+    EXPECT_LT(r.most_coarse, (1u << 27) + (1u << 17) - (1u << 11));  // (N·L = 1 itself: the next test)
+}
+
+// Long runs (64 pixels), where the renderer takes them: the exponents the model allows them for
+// (long_highlight: n = 56 not, n = 48 still) within 1, 9 and 11 units of u1_15 for n = 1, 32 and 48; N·L as for short runs, but
+// within 2^-19 where it is formed fine (the i² term's rounding, 16 times a short run's).
+TEST(Illumination, DirectionalPhongLongRunsAgreeWithThePerPixelModel) {
+    using Model = detail::DirectionalPhong<1>;
+    for (const int n : {1000, 56, 48}) {
+        const PowerTable<> table = sim::power_table_at_run_time(n);
+        const OneLight scene = one_light({0, 0, 1}, table);
+        EXPECT_EQ(Model(scene.material, scene.lights, true).long_highlight, n == 48) << "n = " << n;
+    }
+    constexpr int exponents[3] = {1, 32, 48};
+    constexpr int bound[3] = {1, 9, 11};  // as measured (n = 48: still below the short runs' 12 at n = 1000)
+    RunCheck r;
+    check_runs(29, Model::long_run, exponents, bound, r);
+    print_runs("long", r, exponents);
+    EXPECT_GT(r.highlights, 20000);
+    EXPECT_GT(r.near_unit, 100000);
+    EXPECT_LE(r.worst_ndl, std::ldexp(1.0, -19));
+    EXPECT_LE(r.worst_refined, std::ldexp(1.0, -19));
+    EXPECT_LE(r.worst_coarse, std::ldexp(1.0, -17));
+    EXPECT_LE(r.worst_series, std::ldexp(1.0, -17));
+    EXPECT_LT(r.most_coarse, (1u << 27) + (1u << 17) - (1u << 11));
 }
 
 // Coarse N·L (run_ndl<true>, the ramp's pixels; not clamped to 1) where the normal points at the light, n·L
@@ -591,7 +642,8 @@ TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
 
 // DirectionalPhong::run_skip: the pixels a run skips after a highlight test (growth()'s bound on how fast R·V
 // grows) show no highlight. Over runs of 16 pixels between random convex combinations of random triangles'
-// corners (random_triangle, the positions read as the renderer reads them), walked as
+// corners (random_triangle, the positions read as the renderer reads them), or of 64 where the renderer
+// would take them (RunSteps::length: half the triangles near unit length and far enough), walked as
 // PhongSpans::runs walks them: every skipped lit pixel's R·V (double) below the table's window, and the
 // model's colour there equal to the model's without its specular term. Prints how many pixels were skipped.
 TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
@@ -599,7 +651,7 @@ TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
     std::mt19937 rng(43);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
     const PowerTable<> tables[] = {sim::power_table_at_run_time(1), sim::power_table_at_run_time(32), sim::power_table_at_run_time(1000)};
-    int tests = 0, skipped = 0, lit = 0, bounded = 0;
+    int tests = 0, skipped = 0, lit = 0, bounded = 0, long_runs = 0, longest_skip = 0;
     double closest = -2;  // the largest R·V - r0 at a skipped pixel
     for (int t = 0; t < 20000; ++t) {
         double l[3];
@@ -614,7 +666,7 @@ TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
             for (std::int32_t x : pk) p_max = std::max(p_max, std::abs(x));
         for (auto& pk : tri.p)
             for (std::int32_t& x : pk) x *= 1 << (30 - detail::bit_length(static_cast<std::uint32_t>(p_max)));
-        // The run: from one convex combination of the corners to another, 15 pixels on.
+        // The run: from one convex combination of the corners to another, 15 (or 63) pixels on.
         std::int32_t ends[2][2][3];  // [end][normal, position][axis]
         for (auto& e : ends) {
             double w[3];
@@ -624,19 +676,24 @@ TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
                 e[1][j] = static_cast<std::int32_t>(std::lround(w[0] * tri.p[0][j] + w[1] * tri.p[1][j] + w[2] * tri.p[2][j]));
             }
         }
+        const bool long_run = t % 2 == 1 && Model::near_unit(tri.n) && model.long_highlight;
+        const auto steps = static_cast<std::int32_t>(long_run ? Model::long_run - 1 : Model::short_run - 1);
         std::int32_t gn[3], gp[3];
         for (int j = 0; j < 3; ++j) {
-            gn[j] = (ends[1][0][j] - ends[0][0][j]) / 15;
-            gp[j] = (ends[1][1][j] - ends[0][1][j]) / 15;
+            gn[j] = (ends[1][0][j] - ends[0][0][j]) / steps;
+            gp[j] = (ends[1][1][j] - ends[0][1][j]) / steps;
         }
         Model::RunSteps st;
         model.run_steps(st, gn, gp);
-        st.lip = model.growth(tri.n, tri.p, gn, gp);
+        bool far = false;
+        st.lip = model.growth(tri.n, tri.p, gn, gp, far);
+        if (long_run && far) st.length = Model::long_run;  // (else the run's first 16 pixels)
+        long_runs += st.length == Model::long_run;
         bounded += st.lip != 0;
         Model::Run run{};
         model.start_run(run, st, ends[0][0], ends[0][1]);
         std::uint32_t next = 0;
-        for (std::uint32_t i = 0; i < 16; ++i) {
+        for (std::uint32_t i = 0; i < st.length; ++i) {
             std::int32_t ni[3], pi[3];
             double nd[3], pd[3];
             for (int j = 0; j < 3; ++j) {
@@ -661,7 +718,12 @@ TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
                 std::int32_t sv = 0;
                 ++tests;
                 next = i + 1;
-                if (!Model::may_show(model.below, ndl, h, rn, nv, vv, lv, sv)) next += model.run_skip(st, sv, vv);
+                if (!Model::may_show(model.below, ndl, h, rn, nv, vv, lv, sv)) {
+                    const std::uint32_t k = model.run_skip(st, sv, vv);
+                    ASSERT_LT(k, st.length) << "run " << t << ", pixel " << i;
+                    longest_skip = std::max(longest_skip, static_cast<int>(k));
+                    next += k;
+                }
                 continue;
             }
             ++skipped;
@@ -673,8 +735,11 @@ TEST(Illumination, RunsSkipOnlyPixelsWithoutAHighlight) {
             for (std::size_t c = 0; c < 3; ++c) ASSERT_EQ(with[c].raw, without[c].raw) << "run " << t << ", pixel " << i << ", channel " << c;
         }
     }
-    std::printf("run_skip: %d of %d runs with a bound; %d lit pixels, %d tested, %d skipped; closest skipped R·V - r0 = %.4f\n", bounded, 20000,
-                lit, tests, skipped, closest);
+    std::printf("run_skip: %d of %d runs with a bound (%d of 64 pixels); %d lit pixels, %d tested, %d skipped, at most %d at once; "
+                "closest skipped R·V - r0 = %.4f\n",
+                bounded, 20000, long_runs, lit, tests, skipped, longest_skip, closest);
+    EXPECT_GT(long_runs, 2000);
+    EXPECT_GT(longest_skip, 15);  // past a short run's length
     // Not vacuous: a third of these runs' lit pixels (normals turning by up to 0.6 over 16 pixels) are skipped,
     // some within 0.01 of the window.
     EXPECT_GT(skipped, lit / 3);

@@ -159,6 +159,9 @@ struct DirectionalPhong {
     std::uint32_t below = 0;
     // r0 less 2^-10 (26 fraction bits): a run's pixel whose R·V is surely below it (run_skip) shows no highlight.
     std::uint32_t r0_margin = 0;
+    // The table's window (1 - r0) at least 3/16 wide (n up to about 50, or no highlight): long runs
+    // (RunSteps::length) keep the highlight's rounding, which grows as n·i², within the short runs' at n = 1000.
+    bool long_highlight = true;
 
     constexpr DirectionalPhong(const Material& m, const LightSet<MaxLights>& ls, bool with_specular)
         : DirectionalPhong(m, ls, with_specular && m.has_specular(), 0) {}
@@ -173,6 +176,7 @@ struct DirectionalPhong {
         for (std::size_t c = 0; c < 3; ++c) ambient[c] = (std::uint64_t{ls.ambient[c].raw} * m.ka[c].raw << (colour_frac - 26)) + (std::uint64_t{1} << 31);
         if (specular) {
             const std::int64_t zero_from = (std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift);  // q2_30
+            long_highlight = (std::int64_t{1} << 30) - zero_from >= std::int64_t{3} << 26;
             if (zero_from > 0) {
                 const auto r0 = static_cast<std::uint64_t>(zero_from >> 4);
                 below = static_cast<std::uint32_t>((r0 * r0 - ((r0 * r0) >> 12)) >> 28);
@@ -310,7 +314,8 @@ struct DirectionalPhong {
         return out;
     }
 
-    // One light (count == 1): the model along a run of pixels (up to 16 of a span), its dot products as
+    // One light (count == 1): the model along a run of pixels (up to 16 of a span, or 64: RunSteps::length),
+    // its dot products as
     // polynomials in the pixel's index i instead of formed from the vectors at each pixel. From the vectors at
     // the run's first pixel, n and v = -p, and their steps per pixel gn and gv (the pixels' vectors are
     // n + i·gn and v + i·gv, as the planes step them): |n|² = nn0 + i·nn1 + i²·nn2, and so n·v and |v|²;
@@ -320,8 +325,16 @@ struct DirectionalPhong {
     // the positions are read below 2^30 per component, at least 2^24; n·v and L·v in 2^-14 of v's raw unit
     // times 2^15): relative errors below 2^-15 (|n|²) and 2^-17 (|v|²), near 2^-23 on a smooth mesh at
     // positions read near 2^30. A pixel whose |n|² or |v|² is below its least takes operator() instead.
+    // Runs of 64 pixels (long_run) only where every pixel's |n|² is within 1/16 of 1 (near_unit()) and, with
+    // the view, every |v|² at least 2^28 units (growth()'s far) and the highlight's exponent moderate
+    // (long_highlight): the error of 0.5·(1 + 63 + 63²) units is then below 2^-18.8 of |n|² and 2^-17 of
+    // |v|², as the short runs' general bounds, but 16 times a short run's near unit length, which a highlight
+    // amplifies by n (test_illumination: n = 32 in long runs within 9 units of u1_15, 5 in short ones; n = 48
+    // within 11, below the short runs' 12 at n = 1000). Longer runs mean fewer starts (start_run: some 70 instructions
+    // on Cortex-M3) and longer skips (run_skip).
     // The coefficients that do not depend on the run's start (those of i², and of i in the linear ones) are
     // formed once per triangle (RunSteps).
+    static constexpr std::uint32_t short_run = 16, long_run = 64;
     struct RunSteps {
         std::int32_t gn[3], gv[3];
         std::uint32_t nn2 = 0, vv2 = 0;
@@ -330,6 +343,7 @@ struct DirectionalPhong {
         std::uint32_t lip = 0;  // with view: how fast R·V can grow along a run (growth()); 0: unknown
         bool unit = false;      // every pixel's |n|² within 1/16 of 1 (near_unit()): a coarse root by series
         bool lit = false;       // with unit: every pixel's n·L positive (lit()): not tested per pixel
+        std::uint32_t length = short_run;  // pixels per run at most: long_run where its error bounds hold (above)
     };
     // A run's coefficients of 1 and i (those of i², and of i in the linear ones, are its triangle's: st).
     struct Run {
@@ -463,8 +477,10 @@ struct DirectionalPhong {
     // and R·V, a cosine, changes by at most the angles' sum. |x|² >= min over the corners' pairs of x_j·x_k
     // for every convex combination x (a convex combination of those products). 0 where a bound is not
     // positive, or where a pixel's |v|² could come near the least the runs take (4 least_nn, with 2^12 for
-    // their rounding): a pixel the walk skips must not need the per-pixel model.
-    constexpr std::uint32_t growth(const std::int32_t (&n)[3][3], const std::int32_t (&q)[3][3], const std::int32_t (&gn)[3], const std::int32_t (&gq)[3]) const {
+    // their rounding): a pixel the walk skips must not need the per-pixel model. far: whether every pixel's
+    // |v|² is at least 2^28 units of 2^30 (long runs' bound: RunSteps::length), by the same least product.
+    constexpr std::uint32_t growth(const std::int32_t (&n)[3][3], const std::int32_t (&q)[3][3], const std::int32_t (&gn)[3], const std::int32_t (&gq)[3],
+                                   bool& far) const {
         auto least_dot = [](const std::int32_t (&x)[3][3]) {  // (|x_k| < 2^31.5 here: the products below 2^63)
             auto m = static_cast<std::int64_t>(dot64(x[0], x[0]));
             for (int j = 0; j < 3; ++j)
@@ -475,6 +491,7 @@ struct DirectionalPhong {
             return m;
         };
         const std::int64_t n2 = least_dot(n), v2 = least_dot(q);
+        far = v2 >= (std::int64_t{1} << 58);
         if (n2 <= 0 || v2 <= 0 || (static_cast<std::uint64_t>(v2) >> 30) < (least_nn << 2) + (1u << 12)) return 0;
         std::uint64_t lip = 2 * std::uint64_t{root_ratio(dot64(gn, gn), static_cast<std::uint64_t>(n2))} +
                             root_ratio(dot64(gq, gq), static_cast<std::uint64_t>(v2));
@@ -505,7 +522,7 @@ struct DirectionalPhong {
         return true;
     }
     // After a run's lit pixel whose highlight may_show() ruled out (its s = R·V |v| in sv and |v|² in vv): how
-    // many of the run's next pixels surely show none either, at most 15: R·V, formed here (as run_power does,
+    // many of the run's next pixels surely show none either, at most st.length - 1: R·V, formed here (as run_power does,
     // but from the coarse root), and r0_margin apart, grows by at most st.lip per pixel. (The margin covers
     // the pixels' roundings and the root's 2^-17.)
     constexpr std::uint32_t run_skip(const RunSteps& st, std::int32_t sv, std::uint32_t vv) const {
@@ -513,7 +530,7 @@ struct DirectionalPhong {
         const std::uint32_t rv = sv > 0 ? run_rv<true>(sv, vv) : 0;
         if (rv >= r0_margin) return 0;
         const std::uint32_t k = (r0_margin - rv) / st.lip;
-        return k < 15 ? k : 15;
+        return k < st.length - 1 ? k : st.length - 1;
     }
     static constexpr std::uint32_t least_nn = 1u << 22;  // a run's pixel with a shorter |n|² takes operator()
     // A run's N·L (27 fraction bits, at most 1; 0 where n·L <= 0) from its |n|² (nn, at least least_nn) and

@@ -410,7 +410,8 @@ struct PhongSpans {
         const typename Model::RunSteps& st = *steps;
         const std::uint32_t ddn = 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
         for (int c = c0; c < c1;) {
-            const int len = c1 - c > Planes::anchor ? Planes::anchor : c1 - c;
+            const int most = static_cast<int>(st.length);
+            const int len = c1 - c > most ? most : c1 - c;
             typename Model::Run run;
             start_run(run, c, row);
             std::uint32_t nn = run.nn[0], dn = run.nn[1] + st.nn2, a = static_cast<std::uint32_t>(run.a);
@@ -924,16 +925,19 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (runs) {
                             const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
                             model.run_steps(steps, gn, gq, !free);
+                            const bool near_unit = model.near_unit(n);
                             if constexpr (decltype(shade)::coarse_root) {
-                                steps.unit = phong_ramp && model.near_unit(n);
+                                steps.unit = phong_ramp && near_unit;
                                 steps.lit = steps.unit && model.lit(n);
                             }
+                            bool far = true;
                             if (steps.view) {  // how far a pixel's highlight test rules out the run's next ones
                                 const int read = sp_bits > Planes::frac ? Planes::frac : sp_bits;
                                 for (auto& qk : q)
                                     for (std::int32_t& x : qk) x = read >= 0 ? static_cast<std::int32_t>(static_cast<std::uint32_t>(x) << read) : x >> 1;
-                                steps.lip = model.growth(n, q, gn, gq);
+                                steps.lip = model.growth(n, q, gn, gq, far);
                             }
+                            if (near_unit && far && (!steps.view || model.long_highlight)) steps.length = model.long_run;
                             shade.steps = &steps;
                             if (phong_ramp) {
                                 shade.ramp = obj.ramp;
