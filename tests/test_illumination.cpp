@@ -444,8 +444,9 @@ TEST(Illumination, CoarseNdlStaysWithinTheLastRampEntry) {
 // DirectionalPhong::lit: in a triangle it passes, every pixel's n·L as the runs form it (the planes' values at
 // the run's first pixel, start_run, then a1 per pixel) is positive, so the walk may skip the test. Random
 // screen triangles up to 300 pixels across whose corner normals have n·L from just above the 2^-14 margin
-// (one, two or all three corners) up to 1, walked in runs of 16 over every pixel centre inside; and corners
-// just below the margin must be refused. Prints the least n·L met, in units of 2^-30.
+// (one, two or all three corners) up to 1, walked over every pixel centre inside; and corners
+// just below the margin must be refused; each triangle walked in runs of 16 and of 64 (long runs, whose n·L
+// steps round 64 times). Prints the least n·L met, in units of 2^-30.
 TEST(Illumination, LitTrianglesHaveEveryPixelLit) {
     std::mt19937 rng(47);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -504,15 +505,18 @@ TEST(Illumination, LitTrianglesHaveEveryPixelLit) {
                     c1 = x + 1;
                 }
             }
-            for (int c = c0; c >= 0 && c < c1; c += 16) {
-                std::int32_t nc[3];
-                planes.near<0>(c, y, nc);
-                typename detail::DirectionalPhong<1>::Run run{};
-                model.start_run(run, st, nc, {0, 0, 0});
-                for (std::uint32_t i = 0; i < 16 && c + static_cast<int>(i) < c1; ++i, ++pixels) {
-                    const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a) + i * static_cast<std::uint32_t>(st.a1));
-                    least = std::min<std::int64_t>(least, a);
-                    ASSERT_GT(a, 0) << "triangle " << t << ", pixel (" << c + static_cast<int>(i) << ", " << y << ")";
+            for (const std::uint32_t length : {detail::DirectionalPhong<1>::short_run, detail::DirectionalPhong<1>::long_run}) {
+                const auto step = static_cast<int>(length);
+                for (int c = c0; c >= 0 && c < c1; c += step) {
+                    std::int32_t nc[3];
+                    planes.near<0>(c, y, nc);
+                    typename detail::DirectionalPhong<1>::Run run{};
+                    model.start_run(run, st, nc, {0, 0, 0});
+                    for (std::uint32_t i = 0; i < length && c + static_cast<int>(i) < c1; ++i, ++pixels) {
+                        const auto a = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.a) + i * static_cast<std::uint32_t>(st.a1));
+                        least = std::min<std::int64_t>(least, a);
+                        ASSERT_GT(a, 0) << "triangle " << t << ", pixel (" << c + static_cast<int>(i) << ", " << y << "), runs of " << length;
+                    }
                 }
             }
         }
