@@ -491,7 +491,7 @@ TEST(Illumination, LitTrianglesHaveEveryPixelLit) {
         typename detail::DirectionalPhong<1>::RunSteps st;
         const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {};
         model.run_steps(st, gn, gq, false);
-        // Every pixel centre inside (by the edge functions, in double), in runs of 16 along each row's span.
+        // Every pixel centre inside (by the edge functions, in double), in runs along each row's span.
         auto edge = [&](int j, int k, double x, double y) {
             return (sv[k].x - sv[j].x) * (y - sv[j].y) - (sv[k].y - sv[j].y) * (x - sv[j].x);
         };

@@ -10,8 +10,9 @@
 //     and the model evaluated at every pixel, with the per-pixel eye vector. When every light is directional
 //     (and Features::phong_directional), normal and position are read from exact planes (raster.hpp's
 //     AttributePlanes) and the model is detail::DirectionalPhong (illumination.hpp): under one light along
-//     runs of up to 16 pixels whose dot products are polynomials in the pixel's index (DirectionalPhong::Run),
-//     the pixels without a highlight read from the object's colour ramp of N·L where it has one
+//     runs of up to 16 pixels (64 where that is as accurate: DirectionalPhong::RunSteps::length) whose dot
+//     products are polynomials in the pixel's index (DirectionalPhong::Run), the pixels without a highlight
+//     read from the object's colour ramp of N·L where it has one
 //     (Features::phong_ramp, ramp.hpp), and a triangle where none can show a highlight
 //     (DirectionalPhong::highlight_free) drawn without the per-pixel highlight test; otherwise exact weights
 //     per pixel and illuminate().
@@ -321,8 +322,8 @@ struct RampSpans {
 
 // Phong's pixels under directional lights: the normal and the position from exact planes (raster.hpp's
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
-// the model by DirectionalPhong. Under one light (`steps` given) in runs of `anchor` pixels instead, each
-// run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
+// the model by DirectionalPhong. Under one light (`steps` given) in runs of up to RunSteps::length pixels
+// instead, each run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
 // DirectionalPhong::at (one inverse root); a pixel without a highlight is its entry of N·L in `ramp`, if
 // given (runs(), which steps the polynomials and tests for the highlight itself, except in a triangle where
 // none can show, whose `steps` have no view, and at the pixels a failed test rules out: run_skip). The
