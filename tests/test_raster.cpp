@@ -223,6 +223,99 @@ TEST(Raster, SteppedValuesAreWithinTheirBoundOfTheExactPlane) {
     std::printf("stepped values: worst error %.4f raw units over %lld pixels (bound 0.07)\n", worst, pixels);
 }
 
+// AttributePlanes' near-only form (form_near, Phong's runs): at every pixel centre inside random narrow
+// triangles (a pixel to 300 across, some to 1023, a third of them slivers), six attributes as render() gives
+// them (three unit-normal components in q2_30, turning with the triangle's size, three positions read scaled
+// by 2^e below 2^30), partly off
+// the screen too, near() at the pixels on it within
+// |dx| + |dy| + 1 units of the value by exact weights (dx, dy from the form's origin), as its comment states
+// (and prints the exact planes' exact() error beside it).
+// Not vacuous: most triangles take the form, the slivers with far-apart values do not (and are then formed
+// exactly, within half that).
+TEST(Raster, NearOnlyPlanesAreWithinTheirBoundOfTheExactPlanes) {
+    using Planes = detail::AttributePlanes<6>;
+    std::mt19937 rng(43);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    int formed = 0, refused = 0, refused_slivers = 0, ordinary = 0, ordinary_formed = 0;
+    long long pixels = 0;
+    double worst = 0, worst_exact = 0;  // the largest error over its bound; exact()'s largest error
+    for (int t = 0; t < 6000; ++t) {
+        const double size = std::exp(uni(0, std::log(t % 50 == 0 ? 1023.0 : 300.0))) * 16;
+        const double x0 = uni(-2000, 4000), y0 = uni(-2000, 4000);
+        ScreenVertex v[3];
+        for (auto& p : v) p = {static_cast<std::int32_t>(x0 + uni(0, size)), static_cast<std::int32_t>(y0 + uni(0, size)), 0};
+        const bool sliver = t % 3 == 0;
+        if (sliver) {  // v2 within a sub-pixel or two of the line v0 -> v1
+            const double k = uni(0, 1);
+            v[2] = {static_cast<std::int32_t>(v[0].x + (v[1].x - v[0].x) * k + uni(-2, 2)),
+                    static_cast<std::int32_t>(v[0].y + (v[1].y - v[0].y) * k + uni(-2, 2)), 0};
+        }
+        const detail::TriangleBox box = detail::measure(v);
+        if (box.area_signed == 0 || !box.narrow) continue;
+        // Normals turning with the triangle's size (a mesh's: some 10 degrees per 20 pixels, to 30), or, for a
+        // fifth, anywhere; positions apart with it too, read at 2^e.
+        std::int32_t values[6][3];
+        double n0[3];
+        for (double& c : n0) c = uni(-1, 1);
+        const double spread = t % 5 == 0 ? 2 : std::min(0.5, size / 16 / 120);
+        for (int k = 0; k < 3; ++k) {
+            double n[3], len = 0;
+            for (int a = 0; a < 3; ++a) {
+                n[a] = n0[a] + uni(-spread, spread);
+                len += n[a] * n[a];
+            }
+            for (int a = 0; a < 3; ++a) values[a][k] = static_cast<std::int32_t>(std::lround(n[a] / std::sqrt(len) * 0.999 * (1 << 30)));
+        }
+        const int e = t % 16;
+        const double centre[3] = {uni(-1, 1), uni(-1, 1), uni(-1, -0.2)}, p_spread = std::min(0.1, size / 16 / 1000);
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) values[3 + a][k] = static_cast<std::int32_t>((centre[a] + uni(-p_spread, p_spread)) * std::ldexp(0.99, 29 - e));
+        const int shifts[6] = {Planes::frac, Planes::frac, Planes::frac, Planes::frac - e, Planes::frac - e, Planes::frac - e};
+        const Planes exact(v, box, values, shifts);
+        Planes near = exact;
+        const bool usual = !sliver && t % 5 != 0;  // (neither a sliver nor normals anywhere)
+        const bool taken = near.form_near(v, box, values, shifts, 6);
+        ordinary += usual;
+        ordinary_formed += usual && taken;
+        if (!taken) {
+            ++refused;
+            refused_slivers += sliver;
+            continue;
+        }
+        ++formed;
+        const double sign = box.area_signed > 0 ? 1 : -1;
+        auto edge = [&](int j, int k, double x, double y) { return sign * ((v[k].x - v[j].x) * (y - v[j].y) - (v[k].y - v[j].y) * (x - v[j].x)); };
+        const std::int64_t ux = v[1].x - v[0].x, uy = v[1].y - v[0].y, wx = v[2].x - v[0].x, wy = v[2].y - v[0].y;
+        for (int y = std::max(0, box.miny >> 4); y <= box.maxy >> 4; ++y)  // (on the screen, as the rasterizer draws)
+            for (int x = std::max(0, box.minx >> 4); x <= box.maxx >> 4; ++x) {
+                const double cx = x * 16 + 8, cy = y * 16 + 8;
+                if (edge(0, 1, cx, cy) < 0 || edge(1, 2, cx, cy) < 0 || edge(2, 0, cx, cy) < 0) continue;
+                // The value at the pixel's centre as read, by exact weights.
+                const std::int64_t px = 16 * x + 8 - v[0].x, py = 16 * y + 8 - v[0].y;
+                const auto l1 = static_cast<long double>(px * wy - py * wx) / box.area_signed, l2 = static_cast<long double>(ux * py - uy * px) / box.area_signed;
+                std::int32_t a[6], b[6];
+                exact.exact(x, y, a);
+                near.near(x, y, b);
+                const double bound = std::abs(x - near.ox) + std::abs(y - near.oy) + 1;
+                for (int k = 0; k < 6; ++k) {
+                    const long double scale = std::ldexp(1.0L, Planes::frac - shifts[k]);
+                    const long double want = scale * (values[k][0] + l1 * (values[k][1] - values[k][0]) + l2 * (values[k][2] - values[k][0]));
+                    const auto err = static_cast<double>(std::fabs(static_cast<long double>(b[k]) - want));
+                    worst = std::max(worst, err / bound);
+                    worst_exact = std::max(worst_exact, static_cast<double>(std::fabs(static_cast<long double>(a[k]) - want)));
+                    ASSERT_LE(err, bound) << "triangle " << t << ", pixel (" << x << ", " << y << "), attribute " << k;
+                }
+                ++pixels;
+            }
+    }
+    std::printf("near-only planes: %d triangles formed (%lld pixels, the largest error %.3f of its bound; the exact planes' %.2f units), "
+                "%d refused (%d of them slivers); %d of %d usual triangles formed\n",
+                formed, pixels, worst, worst_exact, refused, refused_slivers, ordinary_formed, ordinary);
+    EXPECT_GT(ordinary_formed, ordinary * 3 / 4);  // most usual triangles take the form (82 %: random corners make some thin)
+    EXPECT_GT(refused, 1000);
+    EXPECT_GT(pixels, 1000000);
+}
+
 // Through the whole geometry stage: triangles crossing the near plane, far off screen, behind the camera,
 // huge; nothing overflows and two runs give the same image.
 TEST(Raster, GeometryStageHandlesExtremeTriangles) {

@@ -244,7 +244,9 @@ constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
 // step[] per pixel in between. Error: each gradient is within 2^-frac raw units per sub-pixel, so the exact
 // values are within 1 raw unit before their final rounding; each step adds at most half a unit of the value
 // read. Cost per triangle: a reciprocal and two scalings per attribute; every `anchor` pixels two 64 x 32-bit
-// products per attribute, and per pixel a 32-bit addition per attribute.
+// products per attribute, and per pixel a 32-bit addition per attribute. A reader of near() alone can have
+// them formed for that only (the near_only constructor: fewer instructions on Cortex-M3, within a unit).
+
 template <int N>
 struct AttributePlanes {
     static constexpr int frac = 15, anchor = 16;
@@ -257,7 +259,8 @@ struct AttributePlanes {
     std::int32_t step[n];
     // The values in 32 bits (modulo 2^32): exact at pixel (ox, oy), the box's first, and stepped from there by
     // `step` per column and `step_y` per row, each within half a unit: a pixel (dx, dy) from it is within
-    // (|dx| + |dy| + 1) / 2 units of exact (near(); a narrow triangle is below 1024 pixels across).
+    // (|dx| + |dy| + 1) / 2 units of exact (near(); a narrow triangle is below 1024 pixels across). Formed
+    // near-only (form_near): from vertex 0's pixel, each within a unit, so within |dx| + |dy| + 1.
     std::int32_t at_o[n], step_y[n];
     int ox = 0, oy = 0;
 
@@ -265,6 +268,97 @@ struct AttributePlanes {
     // `count` planes are formed: the others read 0.
     [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
                               std::size_t count = n) {
+        form_exact(v, box, values, shifts, count);
+    }
+
+    // For near() alone (Phong's runs): at_o, step and step_y from the vertices' weights, whose gradients per
+    // pixel and values at the origin are formed once per triangle, each attribute's then by two 32 x 32-bit
+    // products apiece; base, gx and gy are not formed, and exact() must not be read. The origin (ox, oy) is
+    // the pixel whose centre is nearest vertex 0 (near() steps modulo 2^32 from any pixel). Error: with w the
+    // largest of the six weights' numerators (twice the sub-triangles' areas, at most 2^19; taken as their
+    // magnitudes' OR, which is at least that) and A twice the triangle's area, each weight is within
+    // 2^-29 · w/A (the reciprocal's 2^-30 and the rounding to 31 bits), so where (|d1| + |d2|) · w <= 2^28 · A
+    // and |d1| + |d2| < 2^31 (d: the attribute's differences from vertex 0 as read; checked per triangle)
+    // each of at_o, step and step_y is within half a unit before its rounding and a unit after it, and a
+    // pixel (dx, dy) from the origin within |dx| + |dy| + 1 units (test_raster measures about half). Formed as by the other
+    // constructor instead where that does not hold (slivers with far-apart values), where a value read is not
+    // below 2^30 in magnitude, or is read halved. Cost (tests/mcu, bench_phong): on Cortex-M3 some 410
+    // instructions per triangle, 93 k fewer per frame than the other form; on ARMv6-M, whose 32 x 32-bit
+    // products are emulated (some 28 instructions each, 42 here), 0.1 M more, taken anyway: both cores must
+    // draw the host's pixels.
+    // near_only: formed so where the bounds above hold (else as by the other constructor).
+    [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
+                                                     std::size_t count, bool near_only) {
+        if (!near_only || !form_near(v, box, values, shifts, count)) form_exact(v, box, values, shifts, count);
+    }
+
+    // The near-only form (above) into at_o, step, step_y, ox and oy; false where its bounds do not hold
+    // (nothing written). (A function of its own: its registers are not the triangle loop's.)
+    [[gnu::noinline]] constexpr bool form_near(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
+                                               std::size_t count) {
+        // The values as read (times 2^e), below 2^30 in magnitude: differences below 2^31.
+        std::int32_t r[n][3];
+        std::uint32_t d_most = 0;  // the largest |d1| + |d2|
+        for (std::size_t a = 0; a < count; ++a) {
+            const int e = frac - shifts[a];
+            if (e < 0) return false;
+            const std::uint32_t most = magnitude(values[a][0]) | magnitude(values[a][1]) | magnitude(values[a][2]);
+            if (most >= (std::uint32_t{1} << 30) >> e) return false;
+            for (int k = 0; k < 3; ++k) r[a][k] = static_cast<std::int32_t>(static_cast<std::uint32_t>(values[a][k]) << e);
+            const std::uint32_t sum = magnitude(r[a][1] - r[a][0]) + magnitude(r[a][2] - r[a][0]);
+            d_most = sum > d_most ? sum : d_most;
+        }
+        const std::int32_t sign = box.area_signed > 0 ? 1 : -1;
+        const auto area = static_cast<std::uint32_t>(box.area_signed * sign);  // narrow: below 2^29
+        // The edges times the area's sign (narrow: below 2^14); the origin's centre from vertex 0 (within 8).
+        const std::int32_t dx10 = sign * (v[1].x - v[0].x), dy10 = sign * (v[1].y - v[0].y);
+        const std::int32_t dx20 = sign * (v[2].x - v[0].x), dy20 = sign * (v[2].y - v[0].y);
+        const std::int32_t px = v[0].x >> 4, py = v[0].y >> 4;
+        const std::int32_t cx = px * 16 + 8 - v[0].x, cy = py * 16 + 8 - v[0].y;
+        // The weights of vertices 1 and 2 times the area (below 2^19): per pixel along x, along y, at the origin.
+        const std::int32_t w[3][2] = {{16 * dy20, -16 * dy10}, {-16 * dx20, 16 * dx10}, {dy20 * cx - dx20 * cy, dx10 * cy - dy10 * cx}};
+        std::uint32_t w_max = 1;
+        for (const auto& wk : w)
+            for (const std::int32_t x : wk) w_max |= magnitude(x);  // (within twice the largest)
+        // (|d1| + |d2| below 2^31 too: a value's sum of two products, below 2^62, and its rounding bias then
+        // fit a signed 64-bit sum.)
+        if (d_most >= 1u << 31 || std::uint64_t{d_most} * w_max > std::uint64_t{area} << 28) return false;
+        // Over the area: q = round(w · m / 2^k), below 2^31; the weight is q · 2^(k - inv.shift).
+        const Reciprocal inv(area);
+        const int k = bit_length(w_max) + 1;
+        std::int32_t q[3][2];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 2; ++j) {
+                const auto x = static_cast<std::int32_t>(bits_from(mul_wide(magnitude(w[i][j]), inv.m) + (std::uint64_t{1} << (k - 1)), k));
+                q[i][j] = w[i][j] < 0 ? -x : x;
+            }
+        // A value's sum of products is read from bit u on (u in [11, 58]), rounded: bits u.. of sum + half,
+        // modulo 2^32 (on a 32-bit core from the high word alone where u >= 32, the common case).
+        const int u = inv.shift - k;
+        const auto half = static_cast<std::int64_t>(std::uint64_t{1} << (u - 1));
+        auto form = [&](auto read) __attribute__((always_inline)) {
+            for (std::size_t a = 0; a < n; ++a) {
+                const bool on = a < count;
+                const std::int32_t d1 = on ? r[a][1] - r[a][0] : 0, d2 = on ? r[a][2] - r[a][0] : 0;
+                auto at = [&](int i) { return mul_wide(d1, q[i][0]) + mul_wide(d2, q[i][1]) + half; };
+                step[a] = read(at(0));
+                step_y[a] = read(at(1));
+                at_o[a] = on ? static_cast<std::int32_t>(static_cast<std::uint32_t>(r[a][0]) + static_cast<std::uint32_t>(read(at(2)))) : 0;
+            }
+        };
+        if (u >= 32) {
+            form([t = u - 32](std::int64_t x) { return static_cast<std::int32_t>(static_cast<std::uint64_t>(x) >> 32) >> t; });
+        } else {
+            form([u](std::int64_t x) { return static_cast<std::int32_t>(bits_from(static_cast<std::uint64_t>(x), u)); });
+        }
+        ox = px;
+        oy = py;
+        return true;
+    }
+
+  private:
+    [[gnu::always_inline]] constexpr void form_exact(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
+                                                     std::size_t count) {
         const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
         const Reciprocal inv(static_cast<std::uint64_t>(box.area_signed * sign));
         // The edges' components times the area's sign (once, not per attribute).
@@ -303,6 +397,7 @@ struct AttributePlanes {
         }
     }
 
+  public:
     // The values at pixel (x, y) from at_o and the steps (see at_o): values First to First + M - 1 (all of them by
     // default).
     template <std::size_t First = 0, std::size_t M = n>

@@ -503,13 +503,13 @@ struct PhongSpans {
         model.start_run(run, *steps, n, q);
     }
     // Pixel i of the run from column c by the model (DirectionalPhong::at, or operator() where the run's units
-    // are too coarse for it).
+    // are too coarse for it, from the planes' 32-bit values: a run's planes may have no exact ones).
     [[gnu::noinline]] constexpr void pixel_run(std::uint8_t* p, const typename Model::Run& run, std::uint32_t i, int c, int row) const {
         Rgb<u1_15> colour;
         if (!model.at(run, i, colour)) {
-            std::int32_t v[6];
-            planes.exact(c + static_cast<int>(i), row, v);
-            const std::int32_t n[3] = {v[0], v[1], v[2]}, q[3] = {v[3], v[4], v[5]};
+            std::int32_t n[3], q[3];
+            planes.template near<0>(c + static_cast<int>(i), row, n);
+            planes.template near<3>(c + static_cast<int>(i), row, q);
             colour = model(n, q);
         }
         Format::store(p, colour);
@@ -920,7 +920,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         }
                         // Where no highlight can show, nothing reads the position: its planes are left zero (the
                         // per-pixel model, which pixel_run may take, then sees the eye's point: no highlight).
-                        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift}, free ? 3 : 6);
+                        // (The runs read the planes by near() alone: formed for that where they can be.)
+                        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift}, free ? 3 : 6, runs);
                         detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
                         typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
                         if (runs) {
