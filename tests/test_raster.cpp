@@ -274,7 +274,7 @@ TEST(Raster, NearOnlyPlanesAreWithinTheirBoundOfTheExactPlanes) {
         const Planes exact(v, box, values, shifts);
         Planes near = exact;
         const bool usual = !sliver && t % 5 != 0;  // (neither a sliver nor normals anywhere)
-        const bool taken = near.form_near(v, box, values, shifts, 6);
+        const bool taken = near.form_near(v, detail::BoxWithReciprocal(box), values, shifts, 6);
         ordinary += usual;
         ordinary_formed += usual && taken;
         if (!taken) {

@@ -211,6 +211,13 @@ struct TriangleBox {
     std::int64_t area_signed = 0;
     std::int32_t minx = 0, maxx = 0, miny = 0, maxy = 0;
     bool narrow = false;  // the 32-bit walk fits: coordinates relative to the box below 2^14 (products below 2^29)
+    // 1/|area_signed| (not zero).
+    constexpr Reciprocal reciprocal() const { return Reciprocal(static_cast<std::uint64_t>(area_signed < 0 ? -area_signed : area_signed)); }
+};
+// A box with its reciprocal, formed once for several users (Phong: the attribute planes and the walk's depth).
+struct BoxWithReciprocal : TriangleBox {
+    Reciprocal inv;
+    constexpr explicit BoxWithReciprocal(const TriangleBox& box) : TriangleBox(box), inv(box.reciprocal()) {}
 };
 // Wide = false: the area only of a narrow triangle (0 for a wider one, which is then not drawn).
 template <bool Wide = true>
@@ -268,7 +275,7 @@ struct AttributePlanes {
     // `count` planes are formed: the others read 0.
     [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
                               std::size_t count = n) {
-        form_exact(v, box, values, shifts, count);
+        form_exact(v, box, values, shifts, count, box.reciprocal());
     }
 
     // For near() alone (Phong's runs): at_o, step and step_y from the vertices' weights, whose gradients per
@@ -287,15 +294,16 @@ struct AttributePlanes {
     // products are emulated (some 28 instructions each, 42 here), 0.1 M more, taken anyway: both cores must
     // draw the host's pixels.
     // near_only: formed so where the bounds above hold (else as by the other constructor).
-    [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
-                                                     std::size_t count, bool near_only) {
-        if (!near_only || !form_near(v, box, values, shifts, count)) form_exact(v, box, values, shifts, count);
+    [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const BoxWithReciprocal& box, const std::int32_t (&values)[n][3],
+                                                     const int (&shifts)[n], std::size_t count, bool near_only) {
+        if (!near_only || !form_near(v, box, values, shifts, count)) form_exact(v, box, values, shifts, count, box.inv);
     }
 
     // The near-only form (above) into at_o, step, step_y, ox and oy; false where its bounds do not hold
     // (nothing written). (A function of its own: its registers are not the triangle loop's.)
-    [[gnu::noinline]] constexpr bool form_near(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
-                                               std::size_t count) {
+    [[gnu::noinline]] constexpr bool form_near(const ScreenVertex (&v)[3], const BoxWithReciprocal& box, const std::int32_t (&values)[n][3],
+                                               const int (&shifts)[n], std::size_t count) {
+        const Reciprocal& inv = box.inv;
         // The values as read (times 2^e), below 2^30 in magnitude: differences below 2^31.
         std::int32_t r[n][3];
         std::uint32_t d_most = 0;  // the largest |d1| + |d2|
@@ -324,7 +332,6 @@ struct AttributePlanes {
         // fit a signed 64-bit sum.)
         if (d_most >= 1u << 31 || std::uint64_t{d_most} * w_max > std::uint64_t{area} << 28) return false;
         // Over the area: q = round(w · m / 2^k), below 2^31; the weight is q · 2^(k - inv.shift).
-        const Reciprocal inv(area);
         const int k = bit_length(w_max) + 1;
         std::int32_t q[3][2];
         for (int i = 0; i < 3; ++i)
@@ -358,9 +365,8 @@ struct AttributePlanes {
 
   private:
     [[gnu::always_inline]] constexpr void form_exact(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (&values)[n][3], const int (&shifts)[n],
-                                                     std::size_t count) {
+                                                     std::size_t count, const Reciprocal& inv) {
         const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
-        const Reciprocal inv(static_cast<std::uint64_t>(box.area_signed * sign));
         // The edges' components times the area's sign (once, not per attribute).
         const std::int64_t dx10 = sign * (std::int64_t{v[1].x} - v[0].x), dy10 = sign * (std::int64_t{v[1].y} - v[0].y);
         const std::int64_t dx20 = sign * (std::int64_t{v[2].x} - v[0].x), dy20 = sign * (std::int64_t{v[2].y} - v[0].y);
@@ -477,11 +483,11 @@ template <int Stepped, bool Depth, bool Weights, bool Test, typename I, typename
     }
 }
 
-template <int Stepped, bool Weights, bool Depth, typename I, typename Shade>
-constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, const std::int32_t (*values)[3], const RasterWindow& win,
+// Box: TriangleBox, or BoxWithReciprocal (its reciprocal not formed again).
+template <int Stepped, bool Weights, bool Depth, typename I, typename Box, typename Shade>
+constexpr void rasterize_in(const ScreenVertex (&v)[3], const Box& box, const std::int32_t (*values)[3], const RasterWindow& win,
                             std::uint16_t* depth, Shade& shade) {
     const std::int64_t sign = box.area_signed > 0 ? 1 : -1;
-    const std::int64_t area = box.area_signed * sign;
 
     // Rows whose centre y satisfies top.y <= y < bot.y, inside the window.
     // ceil((y - 8) / 16) by an arithmetic shift (|y| < 2^21: no overflow, and >> floors negative values too).
@@ -541,7 +547,8 @@ constexpr void rasterize_in(const ScreenVertex (&v)[3], const TriangleBox& box, 
     constexpr bool narrow = std::is_same_v<I, std::int32_t>;
     constexpr int plane_bits = 30;
     Reciprocal inv_area;
-    if constexpr (N > 0 || Weights) inv_area = Reciprocal(static_cast<std::uint64_t>(area));
+    if constexpr (std::is_same_v<Box, BoxWithReciprocal>) inv_area = box.inv;
+    else if constexpr (N > 0 || Weights) inv_area = box.reciprocal();
     // Vertex 0's pixel, and its centre's offset from the vertex (sub-pixels, -7 .. 8); r[0] >= 0 in the box.
     const std::int32_t cv = r[0].x >> 4, rv = r[0].y >> 4;
     const std::int32_t fx = 8 - (r[0].x & 15), fy = 8 - (r[0].y & 15);

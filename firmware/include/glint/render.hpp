@@ -921,7 +921,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         // Where no highlight can show, nothing reads the position: its planes are left zero (the
                         // per-pixel model, which pixel_run may take, then sees the eye's point: no highlight).
                         // (The runs read the planes by near() alone: formed for that where they can be.)
-                        const Planes planes(sv, box, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift}, free ? 3 : 6, runs);
+                        const detail::BoxWithReciprocal boxed(box);  // (one reciprocal: the planes' and the depth's)
+                        const Planes planes(sv, boxed, values, {Planes::frac, Planes::frac, Planes::frac, p_shift, p_shift, p_shift}, free ? 3 : 6, runs);
                         detail::PhongSpans<Format, F.depth_test, MaxLights> shade{planes, model, target.frame, band};
                         typename detail::DirectionalPhong<MaxLights>::RunSteps steps;
                         if (runs) {
@@ -948,7 +949,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                             }
                         }
                         // The box is measured already (and narrow, with an area): the 32-bit walk directly.
-                        detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, box, nullptr, window, depth, shade);
+                        detail::rasterize_in<0, false, F.depth_test, std::int32_t>(sv, boxed, nullptr, window, depth, shade);
                         return;
                     }
                 }
