@@ -315,8 +315,7 @@ struct DirectionalPhong {
     }
 
     // One light (count == 1): the model along a run of pixels (up to 16 of a span, or 64: RunSteps::length),
-    // its dot products as
-    // polynomials in the pixel's index i instead of formed from the vectors at each pixel. From the vectors at
+    // its dot products as polynomials in the pixel's index i instead of formed from the vectors at each pixel. From the vectors at
     // the run's first pixel, n and v = -p, and their steps per pixel gn and gv (the pixels' vectors are
     // n + i·gn and v + i·gv, as the planes step them): |n|² = nn0 + i·nn1 + i²·nn2, and so n·v and |v|²;
     // n·L and L·v are linear. Each coefficient is exact in 64 bits and rounded once to 32 bits: within 16
@@ -330,8 +329,8 @@ struct DirectionalPhong {
     // (long_highlight): the error of 0.5·(1 + 63 + 63²) units is then below 2^-18.8 of |n|² and 2^-17 of
     // |v|², as the short runs' general bounds, but 16 times a short run's near unit length, which a highlight
     // amplifies by n (test_illumination: n = 32 in long runs within 9 units of u1_15, 5 in short ones; n = 48
-    // within 11, below the short runs' 12 at n = 1000). Longer runs mean fewer starts (start_run: some 70 instructions
-    // on Cortex-M3) and longer skips (run_skip).
+    // within 11, below the short runs' 12 at n = 1000). Longer runs mean fewer starts (start_run: some 70
+    // instructions on Cortex-M3) and longer skips (run_skip).
     // The coefficients that do not depend on the run's start (those of i², and of i in the linear ones) are
     // formed once per triangle (RunSteps).
     static constexpr std::uint32_t short_run = 16, long_run = 64;
@@ -522,9 +521,9 @@ struct DirectionalPhong {
         return true;
     }
     // After a run's lit pixel whose highlight may_show() ruled out (its s = R·V |v| in sv and |v|² in vv): how
-    // many of the run's next pixels surely show none either, at most st.length - 1: R·V, formed here (as run_power does,
-    // but from the coarse root), and r0_margin apart, grows by at most st.lip per pixel. (The margin covers
-    // the pixels' roundings and the root's 2^-17.)
+    // many of the run's next pixels surely show none either, at most st.length - 1: R·V, formed here (as
+    // run_power does, but from the coarse root), and r0_margin apart, grows by at most st.lip per pixel. (The
+    // margin covers the pixels' roundings and the root's 2^-17.)
     constexpr std::uint32_t run_skip(const RunSteps& st, std::int32_t sv, std::uint32_t vv) const {
         if (st.lip == 0) return 0;
         const std::uint32_t rv = sv > 0 ? run_rv<true>(sv, vv) : 0;

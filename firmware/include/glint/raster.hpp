@@ -253,7 +253,6 @@ constexpr TriangleBox measure(const ScreenVertex (&v)[3]) {
 // read. Cost per triangle: a reciprocal and two scalings per attribute; every `anchor` pixels two 64 x 32-bit
 // products per attribute, and per pixel a 32-bit addition per attribute. A reader of near() alone can have
 // them formed for that only (the near_only constructor: fewer instructions on Cortex-M3, within a unit).
-
 template <int N>
 struct AttributePlanes {
     static constexpr int frac = 15, anchor = 16;
@@ -287,11 +286,12 @@ struct AttributePlanes {
     // 2^-29 · w/A (the reciprocal's 2^-30 and the rounding to 31 bits), so where (|d1| + |d2|) · w <= 2^28 · A
     // and |d1| + |d2| < 2^31 (d: the attribute's differences from vertex 0 as read; checked per triangle)
     // each of at_o, step and step_y is within half a unit before its rounding and a unit after it, and a
-    // pixel (dx, dy) from the origin within |dx| + |dy| + 1 units (test_raster measures about half). Formed as by the other
-    // constructor instead where that does not hold (slivers with far-apart values), where a value read is not
-    // below 2^30 in magnitude, or is read halved. Cost (tests/mcu, bench_phong): on Cortex-M3 some 410
-    // instructions per triangle, 93 k fewer per frame than the other form; on ARMv6-M, whose 32 x 32-bit
-    // products are emulated (some 28 instructions each, 42 here), 0.1 M more, taken anyway: both cores must
+    // pixel (dx, dy) from the origin within |dx| + |dy| + 1 units (test_raster measures about half). Formed
+    // as by the other constructor instead where that does not hold (slivers with far-apart values), where a
+    // value read is not below 2^30 in magnitude, or is read halved. Cost (tests/mcu, bench_phong): on
+    // Cortex-M3 some 410 instructions per triangle, 0.09 M fewer per frame than the other form; on ARMv6-M,
+    // whose 32 x 32-bit products are emulated (some 28 instructions each, 42 here), 0.09 M fewer too (a
+    // first version without the 2^31 check cost it 0.1 M more). Both cores take the same form: they must
     // draw the host's pixels.
     // near_only: formed so where the bounds above hold (else as by the other constructor).
     [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const BoxWithReciprocal& box, const std::int32_t (&values)[n][3],
