@@ -903,19 +903,26 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         // One light: runs of pixels (DirectionalPhong::Run), where the corners' normals are below
                         // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex); with a ramp and
                         // no highlight anywhere in the triangle, by the model without its specular term.
-                        bool runs = false, free = false;
+                        bool runs = false, free = false, near_unit = false;
                         std::int32_t n[3][3], q[3][3];  // the corners' normals and positions (as read, below)
                         if (model.count == 1) {
-                            std::uint64_t n_max = 0;
                             for (int k = 0; k < 3; ++k) {
                                 for (int a = 0; a < 3; ++a) {
                                     n[k][a] = values[a][k];
                                     q[k][a] = values[3 + a][k];
                                 }
-                                const std::uint64_t nk = model.dot64(n[k], n[k]);
-                                n_max = nk > n_max ? nk : n_max;
                             }
-                            runs = n_max < (std::uint64_t{1} << 61);
+                            // (Corners within 1/16 of unit length are below sqrt(2): no 64-bit squares needed.)
+                            near_unit = model.near_unit(n);
+                            runs = near_unit;
+                            if (!runs) {
+                                std::uint64_t n_max = 0;
+                                for (const auto& nk : n) {
+                                    const std::uint64_t d = model.dot64(nk, nk);
+                                    n_max = d > n_max ? d : n_max;
+                                }
+                                runs = n_max < (std::uint64_t{1} << 61);
+                            }
                             free = runs && model.highlight_free(n, q);
                         }
                         // Where no highlight can show, nothing reads the position: its planes are left zero (the
@@ -928,7 +935,6 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         if (runs) {
                             const std::int32_t gn[3] = {planes.step[0], planes.step[1], planes.step[2]}, gq[3] = {planes.step[3], planes.step[4], planes.step[5]};
                             model.run_steps(steps, gn, gq, !free);
-                            const bool near_unit = model.near_unit(n);
                             if constexpr (decltype(shade)::coarse_root) {
                                 steps.unit = phong_ramp && near_unit;
                                 steps.lit = steps.unit && model.lit(n);
