@@ -25,6 +25,8 @@ std::vector<std::string> example_scenes() {
     return out;
 }
 
+const char* mode_name(Shading mode) { return mode == Shading::flat ? "flat" : mode == Shading::gouraud ? "Gouraud" : "Phong"; }
+
 }  // namespace
 
 TEST(Images, EveryExampleSceneInEveryShadingModeMatchesTheReference) {
@@ -41,7 +43,7 @@ TEST(Images, EveryExampleSceneInEveryShadingModeMatchesTheReference) {
             char row[200];
             std::snprintf(row, sizeof row, "\n  %-24s %-8s max %.0f LSB  PSNR %6.2f dB  exact %6.2f %%  coverage mismatches %llu",
                           std::filesystem::path(path).filename().c_str(),
-                          mode == Shading::flat ? "flat" : mode == Shading::gouraud ? "Gouraud" : "Phong", c.max_all(), c.psnr,
+                          mode_name(mode), c.max_all(), c.psnr,
                           100 * c.exact_share, static_cast<unsigned long long>(c.coverage_mismatches));
             table += row;
             EXPECT_EQ(c.coverage_mismatches, 0u) << path;
@@ -69,9 +71,9 @@ TEST(Images, EveryExampleSceneInItsPixelFormatIsWithinALevelOfTheReference) {
         if (scene.format == PixelFormat::rgb888) continue;
         ++scenes;
         // Levels per channel of the format (8-bit values are level * 255 / levels, rounded).
-        const int levels[3] = {scene.format == PixelFormat::rgb565 ? 31 : scene.format == PixelFormat::grey4 ? 15 : 255,
-                               scene.format == PixelFormat::rgb565 ? 63 : scene.format == PixelFormat::grey4 ? 15 : 255,
-                               scene.format == PixelFormat::rgb565 ? 31 : scene.format == PixelFormat::grey4 ? 15 : 255};
+        const int grey = scene.format == PixelFormat::grey4 ? 15 : 255;
+        const int levels[3] = {scene.format == PixelFormat::rgb565 ? 31 : grey, scene.format == PixelFormat::rgb565 ? 63 : grey,
+                               scene.format == PixelFormat::rgb565 ? 31 : grey};
         for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
             RenderOptions opt;
             opt.shading = mode;
@@ -93,10 +95,10 @@ TEST(Images, EveryExampleSceneInItsPixelFormatIsWithinALevelOfTheReference) {
             }
             char row[200];
             std::snprintf(row, sizeof row, "\n  %-24s %-8s max %d level(s)  differ %6.2f %% of %zu pixels", std::filesystem::path(path).filename().c_str(),
-                          mode == Shading::flat ? "flat" : mode == Shading::gouraud ? "Gouraud" : "Phong", worst, 100.0 * static_cast<double>(differ) / static_cast<double>(covered),
+                          mode_name(mode), worst, 100.0 * static_cast<double>(differ) / static_cast<double>(covered),
                           covered);
             table += row;
-            EXPECT_LE(worst, 1) << path << " " << (mode == Shading::flat ? "flat" : mode == Shading::gouraud ? "Gouraud" : "Phong");
+            EXPECT_LE(worst, 1) << path << " " << mode_name(mode);
             // Rounding a hair apart, not a bias: at most 3 % differ anywhere (a store that truncated would
             // move about half).
             EXPECT_LE(static_cast<double>(differ), 0.03 * static_cast<double>(covered)) << path;

@@ -314,16 +314,16 @@ struct DirectionalPhong {
         return out;
     }
 
-    // One light (count == 1): the model along a run of pixels (up to 16 of a span, or 64: RunSteps::length),
-    // its dot products as polynomials in the pixel's index i instead of formed from the vectors at each pixel. From the vectors at
-    // the run's first pixel, n and v = -p, and their steps per pixel gn and gv (the pixels' vectors are
-    // n + i·gn and v + i·gv, as the planes step them): |n|² = nn0 + i·nn1 + i²·nn2, and so n·v and |v|²;
-    // n·L and L·v are linear. Each coefficient is exact in 64 bits and rounded once to 32 bits: within 16
-    // pixels a value is within 0.5·(1 + 15 + 225) units of the exact one, against values of 2^22 units and
-    // more (|n|² in 2^-30, n·L in 2^-30, at least 2^22; |v|² in 2^30 of v's raw unit squared, below 2^32 as
-    // the positions are read below 2^30 per component, at least 2^24; n·v and L·v in 2^-14 of v's raw unit
-    // times 2^15): relative errors below 2^-15 (|n|²) and 2^-17 (|v|²), near 2^-23 on a smooth mesh at
-    // positions read near 2^30. A pixel whose |n|² or |v|² is below its least takes operator() instead.
+    // One light (count == 1): the model along a run of pixels (up to 16 of a span, or 64: RunSteps::length), its dot
+    // products as polynomials in the pixel's index i instead of formed from the vectors at each pixel. From the
+    // vectors at the run's first pixel, n and v = -p, and their steps per pixel gn and gv (the pixels' vectors are n +
+    // i·gn and v + i·gv, as the planes step them): |n|² = nn0 + i·nn1 + i²·nn2, and so n·v and |v|²; n·L and L·v are
+    // linear. Each coefficient is exact in 64 bits and rounded once to 32 bits: within 16 pixels a value is within
+    // 0.5·(1 + 15 + 225) units of the exact one, against values of 2^22 units and more (|n|² in 2^-30, n·L in 2^-30,
+    // at least 2^22; |v|² in 2^30 of v's raw unit squared, below 2^32 as the positions are read below 2^30 per
+    // component, at least 2^24; n·v and L·v in 2^-14 of v's raw unit times 2^15): relative errors below 2^-15 (|n|²)
+    // and 2^-17 (|v|²), near 2^-23 on a smooth mesh at positions read near 2^30. A pixel whose |n|² or |v|² is below
+    // its least takes operator() instead.
     // Runs of 64 pixels (long_run) only where every pixel's |n|² is within 1/16 of 1 (near_unit()) and, with
     // the view, every |v|² at least 2^28 units (growth()'s far) and the highlight's exponent moderate
     // (long_highlight): the error of 0.5·(1 + 63 + 63²) units is then below 2^-18.8 of |n|² and 2^-17 of

@@ -288,11 +288,10 @@ struct AttributePlanes {
     // each of at_o, step and step_y is within half a unit before its rounding and a unit after it, and a
     // pixel (dx, dy) from the origin within |dx| + |dy| + 1 units (test_raster measures about half). Formed
     // as by the other constructor instead where that does not hold (slivers with far-apart values), where a
-    // value read is not below 2^30 in magnitude, or is read halved. Cost (tests/mcu, bench_phong): on
-    // Cortex-M3 some 410 instructions per triangle, 0.09 M fewer per frame than the other form; on ARMv6-M,
-    // whose 32 x 32-bit products are emulated (some 28 instructions each, 42 here), 0.09 M fewer too (a
-    // first version without the 2^31 check cost it 0.1 M more). Both cores take the same form: they must
-    // draw the host's pixels.
+    // value read is not below 2^30 in magnitude, or is read halved. Cost: 42 products of 32 x 32 bits per
+    // triangle of six attributes (`tests/mcu/profile.py` on bench_phong's image: some 410 instructions on
+    // Cortex-M3; more on ARMv6-M, which forms each product from 16-bit halves). Every core takes the same
+    // form: each must draw the host's pixels.
     // near_only: formed so where the bounds above hold (else as by the other constructor).
     [[gnu::always_inline]] constexpr AttributePlanes(const ScreenVertex (&v)[3], const BoxWithReciprocal& box, const std::int32_t (&values)[n][3],
                                                      const int (&shifts)[n], std::size_t count, bool near_only) {

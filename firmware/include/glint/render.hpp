@@ -323,8 +323,9 @@ struct RampSpans {
 // Phong's pixels under directional lights: the normal and the position from exact planes (raster.hpp's
 // AttributePlanes: exact at each span's first pixel and every `anchor` pixels after it, stepped in between),
 // the model by DirectionalPhong. Under one light (`steps` given) in runs of up to RunSteps::length pixels
-// instead, each run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near), a pixel by
-// DirectionalPhong::at (one inverse root); a pixel without a highlight is its entry of N·L in `ramp`, if
+// instead, each run's polynomials from the planes' 32-bit values at its first pixel (AttributePlanes::near,
+// formed for that: form_near), a pixel by DirectionalPhong::at (one inverse root); a pixel without a
+// highlight is its entry of N·L in `ramp`, if
 // given (runs(), which steps the polynomials and tests for the highlight itself, except in a triangle where
 // none can show, whose `steps` have no view, and at the pixels a failed test rules out: run_skip). The
 // rasterizer hands over whole spans (span());
