@@ -3,7 +3,10 @@
 // Conventions
 //   - Lighting happens in view space (eye at the origin): the caller gives the object's model-view transform,
 //     its normal matrix, and the lights already in view space. Data flows one way: mesh -> transform ->
-//     clip and snap (geometry.hpp) -> rasterize (raster.hpp) -> shade -> pixel format -> frame.
+//     clip and snap (geometry.hpp) -> rasterize (raster.hpp) -> shade -> pixel format -> frame. Phong under
+//     directional lights, where the pose is rigid (transform.hpp object_space), is lit in object space
+//     instead: the same angles, with the lights and the eye brought to the mesh once, not every normal to
+//     the view.
 //   - Flat: the model once per triangle, at its centroid, with the normal of its plane. Gouraud: the model
 //     at each corner (with one normal per vertex: once per vertex and frame, and only for vertices of drawn
 //     triangles), colours interpolated. Phong: normals and positions interpolated, the normal renormalised
@@ -780,11 +783,36 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     const bool fast_specular = !mat.has_specular() || mat.model == SpecularModel::phong || !F.blinn_specular;
     // Phong under one directional light: the pixels without a highlight from the object's ramp, if given.
     const bool phong_ramp = F.phong_ramp && obj.ramp != nullptr && obj.shading == Shading::phong && phong_ramp_applies(mat, lights);
+    // Phong under directional lights where the pose is rigid (transform.hpp, object_space): shaded in object
+    // space, every angle the model reads being the same there. The mesh's normals are taken as they are (not
+    // multiplied by the normal matrix at every corner: on Cortex-M3 some 100 instructions each), the lights'
+    // directions brought into object space once, and the positions taken relative to the object-space eye,
+    // so that the eye stays the origin as in view space.
+    constexpr bool object_phong = F.phong && F.phong_directional;
+    ObjectSpace pose{};
+    struct NoLights {};
+    std::conditional_t<object_phong, LightSet<MaxLights>, NoLights> object_lights{};
+    if constexpr (object_phong) {
+        if (obj.shading == Shading::phong && directional && fast_specular && mesh.has_normals() &&
+            !(F.perspective_correct && obj.perspective_correct && proj.perspective))
+            pose = object_space(obj.model_view, obj.normal_matrix);
+        if (pose.rigid) {
+            object_lights = lights;
+            for (int i = 0; i < lights.count && i < MaxLights; ++i) {
+                Light& light = object_lights.light[static_cast<unsigned>(i)];
+                light.direction = to_object(obj.normal_matrix, light.direction);
+            }
+        }
+    }
+    const LightSet<MaxLights>* shading_lights = &lights;  // the model's: view space, or object space (pose.rigid)
+    if constexpr (object_phong) {
+        if (pose.rigid) shading_lights = &object_lights;
+    }
     struct NoModel {
         constexpr NoModel(const Material&, const LightSet<MaxLights>&, bool) {}
     };
     using Model = std::conditional_t<F.phong && F.phong_directional, detail::DirectionalPhong<MaxLights>, NoModel>;
-    const Model model(mat, lights, F.phong_specular && mat.model == SpecularModel::phong);
+    const Model model(mat, *shading_lights, F.phong_specular && mat.model == SpecularModel::phong);
     for_each_screen_triangle<F>(mesh, obj.model_view, proj, obj.cull_backfaces, need_face, target.frame.width, target.full_height(), scratch,
                              [&](std::uint32_t t, const Vec3<q2_30>& face, const ClipVertex* const (&clip)[3], const ScreenVertex (&sv)[3]) {
         const RasterWindow window{target.frame.width, target.row_begin, target.row_begin + target.frame.height};
@@ -841,6 +869,13 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                             vs.flags |= VertexScratch::lit;
                         }
                         corner[k].colour = vs.colour;
+                    }
+                } else if (object_phong && pose.rigid) {  // Phong in object space (above)
+                    for (std::uint32_t k = 0; k < 3; ++k) {
+                        corner[k].normal = mesh.corner_normal(t, k);
+                        const Vec3<q16_16>& p = mesh.corner_position(t, k);
+                        auto from_eye = [](q16_16 c, q16_16 e) { return q16_16::from_raw(detail::saturate<std::int32_t>(std::int64_t{c.raw} - e.raw)); };
+                        corner[k].position = {from_eye(p.x, pose.eye.x), from_eye(p.y, pose.eye.y), from_eye(p.z, pose.eye.z)};
                     }
                 } else {
                     for (std::uint32_t k = 0; k < 3; ++k) {
@@ -986,7 +1021,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         colour = detail::blend_colour(l, c);
                     } else if constexpr (general_phong) {
                         const detail::Corner here = detail::blend_geometry(l, c);
-                        colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, lights);
+                        colour = illuminate<F>(SurfacePoint<q2_30>{here.position, here.normal}, eye, mat, *shading_lights);
                     }
                     Format::store(target.frame.at(fr.x, fr.y - band), colour);
                 });
