@@ -79,9 +79,9 @@ constexpr Vec3<q2_30> apply(const NormalMatrix& a, const Vec3<q2_30>& n) {
 // of the identity to 2^-15 of k plus what rounding M's q16_16 elements (to 2^-17) can add: N M^T = c·s·I for
 // N = c·Q, M = s·Q. The eye is then -Q^T t / s = -N^T t / k: from N (2^-30) and k (the mean of N M^T's
 // diagonal), not from M's rounded elements, whose 2^-17 times |t| would move it more. (It differs from the
-// eye of the exact inverse of the rounded M by about 3 · 2^-17 |t| / s²: tests/test_transform.cpp.) Only for
-// scales s >= 1/4 (the eye's direction then within 2^-15 of the exact inverse's), |t| < 4096 units and an
-// eye inside q16_16: else not rigid (shading stays in view space, where every pose works).
+// eye of the exact inverse of the rounded M by about 3 · 2^-17 |t| / s²: tests/test_transform.cpp. Seen from
+// the object, |t| / s away, that is an angle of 3 · 2^-17 / s.) Only for scales s >= 1/4, |t| < 4096 units
+// and an eye inside q16_16: else not rigid (shading stays in view space, where every pose works).
 struct ObjectSpace {
     bool rigid = false;
     Vec3<q16_16> eye{};

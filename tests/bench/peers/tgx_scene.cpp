@@ -2,7 +2,6 @@
 // needs loaded (perspective, z-buffer, Gouraud, no texture), as its documentation advises for speed.
 #include "tgx_scene.hpp"
 
-#include <cstring>
 #include <map>
 #include <utility>
 
