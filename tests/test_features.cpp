@@ -225,9 +225,9 @@ TEST(Features, DirectionalPhongPathAgreesWithTheGeneralOne) {
 // object_space): against the same scenes drawn from their meshes moved into view space first (positions by
 // the model-view, normals by the normal matrix, as the view-space path formed them) under the identity pose,
 // where object and view space are one (every pose here is rigid: asserted): within one RGB565 level, at most
-// 0.1 % of the pixels different.
-std::vector<std::uint8_t> draw_moved_to_view_space(const char* file) {
-    const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
+// 0.1 % of the pixels different. near_plane.toml under a directional light instead of its point light, tilted,
+// with its floor as two triangles that the guard band leaves wider than the runs take (the general path).
+std::vector<std::uint8_t> draw_phong(const sim::Scene& scene, bool moved_to_view_space) {
     sim::RenderOptions opt;
     opt.shading = sim::Shading::phong;
     opt.frame = 3;
@@ -236,22 +236,24 @@ std::vector<std::uint8_t> draw_moved_to_view_space(const char* file) {
     std::vector<std::uint16_t> depth(static_cast<std::size_t>(ps.width * ps.height), 0xFFFF);
     for (const auto& o : ps.objects) {
         RenderObject ro = o.render_object_for<Rgb565>();
-        EXPECT_TRUE(object_space(ro.model_view, ro.normal_matrix).rigid) << file;
+        EXPECT_TRUE(object_space(ro.model_view, ro.normal_matrix).rigid) << scene.source;
         const MeshView& m = ro.mesh;
         std::vector<Vec3<q16_16>> pos(m.positions, m.positions + m.vertex_count);
-        for (auto& p : pos) p = apply(ro.model_view, p);
         std::vector<Vec3<q2_30>> nrm(m.normals, m.normals + m.normal_count), faces;
-        for (auto& n : nrm) n = apply(ro.normal_matrix, n);
-        if (m.face_normals != nullptr) {
-            faces.assign(m.face_normals, m.face_normals + m.triangle_count);
-            for (auto& n : faces) n = apply(ro.normal_matrix, n);
+        if (moved_to_view_space) {
+            for (auto& p : pos) p = apply(ro.model_view, p);
+            for (auto& n : nrm) n = apply(ro.normal_matrix, n);
+            if (m.face_normals != nullptr) {
+                faces.assign(m.face_normals, m.face_normals + m.triangle_count);
+                for (auto& n : faces) n = apply(ro.normal_matrix, n);
+            }
+            ro.mesh.positions = pos.data();
+            ro.mesh.normals = nrm.data();
+            ro.mesh.face_normals = m.face_normals != nullptr ? faces.data() : nullptr;
+            ro.model_view = Affine{{{q16_16::one(), {}, {}}, {{}, q16_16::one(), {}}, {{}, {}, q16_16::one()}}, {}};
+            ro.normal_matrix = NormalMatrix{{{q2_30::one(), {}, {}}, {{}, q2_30::one(), {}}, {{}, {}, q2_30::one()}}};
+            ro.eye = nullptr;  // (the culling's eye: derived from the identity pose)
         }
-        ro.mesh.positions = pos.data();
-        ro.mesh.normals = nrm.data();
-        ro.mesh.face_normals = m.face_normals != nullptr ? faces.data() : nullptr;
-        ro.model_view = Affine{{{q16_16::one(), {}, {}}, {{}, q16_16::one(), {}}, {{}, {}, q16_16::one()}}, {}};
-        ro.normal_matrix = NormalMatrix{{{q2_30::one(), {}, {}}, {{}, q2_30::one(), {}}, {{}, {}, q2_30::one()}}};
-        ro.eye = nullptr;  // (the culling's eye: derived from the identity pose)
         std::vector<VertexScratch> scratch(pos.size());
         render(ro, ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},
                scratch.data());
@@ -260,13 +262,26 @@ std::vector<std::uint8_t> draw_moved_to_view_space(const char* file) {
 }
 
 TEST(Features, PhongInObjectSpaceAgreesWithTheMeshMovedToViewSpace) {
-    for (const char* file : {"standard_specular.toml", "teapot.toml", "exponents.toml", "coarse_highlight.toml", "oled_turntable.toml"}) {
-        const std::vector<std::uint8_t> x = draw<all_features>(file, sim::Shading::phong), y = draw_moved_to_view_space(file);
+    std::vector<sim::Scene> scenes;
+    for (const char* file : {"standard_specular.toml", "teapot.toml", "exponents.toml", "coarse_highlight.toml", "oled_turntable.toml", "near_plane.toml"})
+        scenes.push_back(sim::load_scene(std::string(GLINT_SCENES) + "/" + file));
+    sim::Scene& wide = scenes.back();
+    wide.lights.resize(1);
+    wide.lights[0].kind = sim::LightKind::directional;
+    wide.lights[0].direction = {0.3, 1, 0.6};
+    for (sim::ObjectDesc& o : wide.objects) {
+        o.tilt = 12;  // (tilted, so that object and view space differ)
+        o.perspective_correct = false;
+    }
+    wide.objects.at(0).mesh = sim::plane(30, 30);  // the floor as two triangles, and a wider frame (so a wider guard
+    wide.width = 1024;                              // band: 8 frames): pieces wider than 1024 pixels
+    for (const sim::Scene& scene : scenes) {
+        const std::vector<std::uint8_t> x = draw_phong(scene, false), y = draw_phong(scene, true);
         ASSERT_EQ(x.size(), y.size());
         const Rgb565Difference d = difference(x, y);
-        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", file, d.pixels, x.size() / 2, d.max_level);
-        EXPECT_LE(d.max_level, 1) << file;
-        EXPECT_LE(d.pixels * 1000, x.size() / 2) << file << ": more than 0.1 % of the pixels differ";
+        std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", scene.source.c_str(), d.pixels, x.size() / 2, d.max_level);
+        EXPECT_LE(d.max_level, 1) << scene.source;
+        EXPECT_LE(d.pixels * 1000, x.size() / 2) << scene.source << ": more than 0.1 % of the pixels differ";
     }
 }
 
