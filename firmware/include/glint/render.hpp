@@ -792,6 +792,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
     ObjectSpace pose{};
     struct NoLights {};
     std::conditional_t<object_phong, LightSet<MaxLights>, NoLights> object_lights{};
+    const LightSet<MaxLights>* shading_lights = &lights;  // the model's: view space, or object space (pose.rigid)
     if constexpr (object_phong) {
         if (obj.shading == Shading::phong && directional && fast_specular && mesh.has_normals() &&
             !(F.perspective_correct && obj.perspective_correct && proj.perspective))
@@ -802,11 +803,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 Light& light = object_lights.light[static_cast<unsigned>(i)];
                 light.direction = to_object(obj.normal_matrix, light.direction);
             }
+            shading_lights = &object_lights;
         }
-    }
-    const LightSet<MaxLights>* shading_lights = &lights;  // the model's: view space, or object space (pose.rigid)
-    if constexpr (object_phong) {
-        if (pose.rigid) shading_lights = &object_lights;
     }
     struct NoModel {
         constexpr NoModel(const Material&, const LightSet<MaxLights>&, bool) {}

@@ -49,12 +49,14 @@ peer::TgxScene make_scene(int how) {
     }
     const sim::ObjectDesc& od = scene.objects.at(0);
     const sim::MaterialDesc& m = scene.materials.at(od.material);
-    // glint's ka and kd are the colour times 0.2 and 0.8 (standard.toml): tgx takes the colour and the two factors.
-    const double colour[3] = {m.kd[0] / 0.8, m.kd[1] / 0.8, m.kd[2] / 0.8};
+    // tgx scales one colour by an ambient and a diffuse strength: the colour kd, the diffuse strength 1 and
+    // the ambient ka / kd, which must be the same in every channel.
+    setup.diffuse = 1;
+    setup.ambient = static_cast<float>(m.ka[0] / m.kd[0]);
     for (int k = 0; k < 3; ++k) {
         const auto i = static_cast<std::size_t>(k);
-        if (std::fabs(m.ka[i] - 0.2 * colour[k]) > 1e-9) throw std::runtime_error("standard.toml: ka = 0.2 kd / 0.8 expected");
-        setup.colour[k] = static_cast<float>(colour[k]);
+        if (std::fabs(m.ka[i] - setup.ambient * m.kd[i]) > 1e-6) throw std::runtime_error("standard.toml: ka a multiple of kd expected");
+        setup.colour[k] = static_cast<float>(m.kd[i]);
     }
     setup.spin_degrees = static_cast<float>(od.spin);
     setup.tilt_degrees = static_cast<float>(od.tilt);
@@ -62,7 +64,8 @@ peer::TgxScene make_scene(int how) {
 }
 
 // GLINT_PEER_FRAME=file.ppm: frame 0 as tgx draws it, for a look (binary PPM).
-void write_frame_if_asked(const peer::TgxScene& tgx, int width, int height) {
+void write_frame_if_asked(const peer::TgxScene& tgx) {
+    const int width = tgx.width(), height = tgx.height();
     const char* path = std::getenv("GLINT_PEER_FRAME");
     if (path == nullptr) return;
     std::FILE* f = std::fopen(path, "wb");
@@ -80,7 +83,7 @@ void write_frame_if_asked(const peer::TgxScene& tgx, int width, int height) {
 void tgx_standard(benchmark::State& state, int how) {
     peer::TgxScene tgx = make_scene(how);
     tgx.draw(0);
-    write_frame_if_asked(tgx, 240, 240);
+    write_frame_if_asked(tgx);
     int f = 0;
     for (auto _ : state) {
         tgx.draw(f);

@@ -142,5 +142,7 @@ std::size_t TgxScene::covered() const {
 }
 
 const std::uint16_t* TgxScene::pixels() const { return reinterpret_cast<const std::uint16_t*>(s->frame.data()); }
+int TgxScene::width() const { return s->setup.width; }
+int TgxScene::height() const { return s->setup.height; }
 
 }  // namespace glint::peer

@@ -17,14 +17,15 @@ struct FloatMesh {
     std::vector<std::uint16_t> index;  // 3 per triangle, glint's winding
 };
 
+// What tgx is given, all read from the scene file (bench_peer_tgx.cpp).
 struct SceneSetup {
-    int width = 240, height = 240;
-    float fov_degrees = 90, near = 0.1f, far = 10;
-    float eye[3] = {0, 0, 1.55f};
-    float to_light[3] = {1, 1, 1};  // world space, toward the light (glint's convention)
-    float colour[3] = {1, 0.6f, 0.2f};
-    float ambient = 0.2f, diffuse = 0.8f;
-    float spin_degrees = 2, tilt_degrees = 20;
+    int width = 0, height = 0;
+    float fov_degrees = 0, near = 0, far = 0;
+    float eye[3] = {};
+    float to_light[3] = {};  // world space, toward the light (glint's convention)
+    float colour[3] = {};    // tgx's material colour, which its ambient and diffuse strengths scale
+    float ambient = 0, diffuse = 0;
+    float spin_degrees = 0, tilt_degrees = 0;
 };
 
 class TgxScene {
@@ -36,6 +37,8 @@ class TgxScene {
     void draw(int frame);  // clear, then the turntable's frame `frame`
     std::size_t covered() const;  // pixels whose depth is not the cleared value, after the last draw
     const std::uint16_t* pixels() const;
+    int width() const;
+    int height() const;
 
   private:
     struct State;
