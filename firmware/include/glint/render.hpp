@@ -393,6 +393,37 @@ struct PhongSpans {
         }
         return true;
     }
+    // A chunk's rows at once (raster.hpp's rows hook), where the runs walk them with a ramp: the triangle's
+    // choices (view, unit, lit) made once per chunk instead of once per span, and no call per span.
+    // (Only for one light at most: with more, the runs may still serve a frame lit by one, but the hook
+    // then costs the many-light walk its layout: M0+ edges_phong +3 %.)
+    [[gnu::noinline]] constexpr bool rows(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
+                                          const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride) const
+        requires(MaxLights == 1)
+    {
+        if (!Depth || steps == nullptr || ramp == nullptr) return false;
+        if (steps->view) {
+            if (coarse_root && steps->unit && steps->lit) rows_of<true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
+            else if (coarse_root && steps->unit) rows_of<true, true, false>(row, n, spans, at, dx, dy, col, z, z_stride);
+            else rows_of<true, false, false>(row, n, spans, at, dx, dy, col, z, z_stride);
+        } else {
+            if (coarse_root && steps->unit && steps->lit) rows_of<false, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
+            else if (coarse_root && steps->unit) rows_of<false, true, false>(row, n, spans, at, dx, dy, col, z, z_stride);
+            else rows_of<false, false, false>(row, n, spans, at, dx, dy, col, z, z_stride);
+        }
+        return true;
+    }
+    template <bool Spec, bool Unit, bool Lit>
+    [[gnu::always_inline]] void rows_of(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
+                                        const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride) const {
+        const std::uint32_t dz = dx[0];
+        std::uint32_t za = at[0] - col * dz;  // the depth at column 0 of the row (modulo 2^32, as the spans' starts)
+        for (int i = 0; i < n; ++i, za += dy[0], z += z_stride) {
+            const int c0 = spans[i][0], c1 = spans[i][1];
+            if (c0 >= c1) continue;
+            runs<true, Spec, true, Unit, Lit>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1);
+        }
+    }
     // Runs of pixels: each pixel's N·L, |n|² and n·L stepped by differences here (the same values as at()'s,
     // modulo 2^32); a pixel without a highlight takes its ramp entry (Ramp) or the diffuse colour, one that
     // may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show, evaluated only at
