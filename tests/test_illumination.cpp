@@ -245,8 +245,8 @@ namespace {
 
 // What check_runs() measured.
 struct RunCheck {
-    int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0, near_unit = 0;
-    double worst_ndl = 0, worst_coarse = 0, worst_refined = 0, worst_series = 0;
+    int worst[3] = {}, pixels = 0, highlights = 0, exact = 0, diffuse = 0, near_unit = 0, close = 0;
+    double worst_ndl = 0, worst_coarse = 0, worst_refined = 0, worst_series = 0, worst_close = 0;
     std::uint32_t most_coarse = 0;  // coarse N·L is not clamped to 1 (2^27)
 };
 
@@ -265,7 +265,7 @@ void check_runs(std::uint32_t seed, std::uint32_t length, const int (&exponents)
     const PowerTable<> tables[] = {sim::power_table_at_run_time(exponents[0]), sim::power_table_at_run_time(exponents[1]),
                                    sim::power_table_at_run_time(exponents[2])};
     auto unit = [&](double (&u)[3]) { random_unit(rng, u); };
-    auto& [worst, pixels, highlights, exact, diffuse, near_unit, worst_ndl, worst_coarse, worst_refined, worst_series, most_coarse] = out;
+    auto& [worst, pixels, highlights, exact, diffuse, near_unit, close, worst_ndl, worst_coarse, worst_refined, worst_series, worst_close, most_coarse] = out;
     for (int t = 0; t < 40000; ++t) {
         double l[3];
         unit(l);
@@ -351,6 +351,19 @@ void check_runs(std::uint32_t seed, std::uint32_t length, const int (&exponents)
                     // The series as ARMv6-M forms it (32-bit products), and as other cores do.
                     for (const std::uint32_t r : {detail::DirectionalPhong<1>::series_root<true>(nn_i), detail::DirectionalPhong<1>::series_root<false>(nn_i)})
                         worst_series = std::max(worst_series, std::fabs(detail::DirectionalPhong<1>::ndl_of(a_i, 0, r) / double(1 << 27) - cos_nl));
+                    // Within 1/40 (RunSteps::close): the series to e², and N·L from it refined.
+                    if (std::fabs(nn / std::ldexp(1.0, 60) - 1) <= 1.0 / 40) {
+                        ++close;
+                        int hc2 = 0;
+                        std::uint32_t rc2 = 0;
+                        const std::uint32_t series2 = Model::run_ndl29<true, false, true>(nn_i, a_i, hc2, rc2) >> 2;
+                        worst_close = std::max(worst_close, std::fabs(series2 / double(1 << 27) - cos_nl));
+                        most_coarse = std::max(most_coarse, series2);
+                        const std::uint32_t fine_c = Model::refine_ndl(nn_i, a_i, hc2, rc2);
+                        worst_refined = std::max(worst_refined, std::fabs(fine_c / double(1 << 27) - cos_nl));
+                        for (const std::uint32_t r : {Model::series_root<true, true>(nn_i), Model::series_root<false, true>(nn_i)})
+                            worst_close = std::max(worst_close, std::fabs(Model::ndl_of(a_i, 0, r) / double(1 << 27) - cos_nl));
+                    }
                 }
             }
         }
@@ -359,9 +372,10 @@ void check_runs(std::uint32_t seed, std::uint32_t length, const int (&exponents)
 
 void print_runs(const char* what, const RunCheck& r, const int (&exponents)[3]) {
     std::printf("Phong %s runs: %d pixels (%d with a highlight, %d lit, %d by the per-pixel model), worst %d / %d / %d units of u1_15 "
-                "for n = %d / %d / %d; N·L within %.2e (coarse: %.2e, by the series at %d pixels near unit length: %.2e, refined: %.2e)\n",
+                "for n = %d / %d / %d; N·L within %.2e (coarse: %.2e, by the series at %d pixels near unit length: %.2e, to e² at %d "
+                "within 1/40: %.2e, refined: %.2e)\n",
                 what, r.pixels, r.highlights, r.diffuse, r.exact, r.worst[0], r.worst[1], r.worst[2], exponents[0], exponents[1], exponents[2],
-                r.worst_ndl, r.worst_coarse, r.near_unit, r.worst_series, r.worst_refined);
+                r.worst_ndl, r.worst_coarse, r.near_unit, r.worst_series, r.close, r.worst_close, r.worst_refined);
 }
 
 }  // namespace
@@ -369,7 +383,8 @@ void print_runs(const char* what, const RunCheck& r, const int (&exponents)[3]) 
 // Short runs, n = 1, 32 and 1000: colours within 1, 5 and 12 units of u1_15 (at n = 1000 a tenth of an
 // 8-bit level); diffuse pixels' N·L within 2^-20, and as the walk forms it: from the coarse root
 // (run_ndl<true>, the pixels read from the ramp) within 2^-17, by the series where |n|² is within 1/16 of 1
-// (series_root, in either form) within 2^-17 too, refined (the tested pixels) within 2^-20.
+// (series_root, in either form) within 2^-17 too, and so by the series to e² where |n|² is within 1/40
+// (series_root<Narrow, true>), refined (the tested pixels) within 2^-20.
 TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     constexpr int exponents[3] = {1, 32, 1000};
     constexpr int bound[3] = {1, 5, 12};  // as measured: the polynomials' rounding, amplified by n near a highlight
@@ -383,6 +398,8 @@ TEST(Illumination, DirectionalPhongRunsAgreeWithThePerPixelModel) {
     EXPECT_LE(r.worst_refined, std::ldexp(1.0, -20));
     EXPECT_LE(r.worst_coarse, std::ldexp(1.0, -17));  // a 128th of a ramp entry (RGB565: 2^-10 wide)
     EXPECT_LE(r.worst_series, std::ldexp(1.0, -17));
+    EXPECT_GT(r.close, 10000);
+    EXPECT_LE(r.worst_close, std::ldexp(1.0, -17));
     EXPECT_LT(r.most_coarse, (1u << 27) + (1u << 17) - (1u << 11));  // (N·L = 1 itself: the next test)
 }
 
@@ -407,6 +424,8 @@ TEST(Illumination, DirectionalPhongLongRunsAgreeWithThePerPixelModel) {
     EXPECT_LE(r.worst_refined, std::ldexp(1.0, -19));
     EXPECT_LE(r.worst_coarse, std::ldexp(1.0, -17));
     EXPECT_LE(r.worst_series, std::ldexp(1.0, -17));
+    EXPECT_GT(r.close, 10000);
+    EXPECT_LE(r.worst_close, std::ldexp(1.0, -17));
     EXPECT_LT(r.most_coarse, (1u << 27) + (1u << 17) - (1u << 11));
 }
 
@@ -435,6 +454,11 @@ TEST(Illumination, CoarseNdlStaysWithinTheLastRampEntry) {
         if (unit) {
             check(Model::run_ndl<true, true>(nn, a, h, rn));
             check(Model::ndl_of<false>(a, 0, Model::series_root<true>(nn)));
+            if (std::fabs(x - 1) <= 1.0 / 40) {  // RunSteps::close: the series to e²
+                check(Model::run_ndl29<true, false, true>(nn, a, h, rn) >> 2);
+                check(Model::ndl_of<false>(a, 0, Model::series_root<true, true>(nn)));
+                check(Model::ndl_of<false>(a, 0, Model::series_root<false, true>(nn)));
+            }
         }
     }
     std::printf("coarse N·L at most 1 + %lld units of 2^-27 (an entry past the last would begin at 1 + %d)\n", static_cast<long long>(most),
@@ -529,18 +553,19 @@ TEST(Illumination, LitTrianglesHaveEveryPixelLit) {
 }
 
 // DirectionalPhong::near_unit: a triangle it passes keeps every pixel's |n|² within 1/16 of 1, the range of
-// run_ndl's series. Over random corner normals (unit normals turned by up to 30 degrees, lengths 0.9 to 1.1,
-// as q2_30), at random convex combinations: |x|² (double) within [15/16, 17/16]. Prints how many triangles
-// it passes (some must, and some must not).
+// run_ndl's series, and one whose `series` it sets within 1/40 (the series to e²). Over random corner
+// normals (unit normals turned by up to 30 degrees, lengths 0.9 to 1.1, as q2_30), at random convex
+// combinations: |x|² (double) within [15/16, 17/16], and [39/40, 41/40] with `series`. Prints how many
+// triangles pass each (some must, and some must not), and how close to 1/40 the passed ones come.
 TEST(Illumination, NearUnitTrianglesKeepTheSeriesInRange) {
     std::mt19937 rng(43);
     auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-    int passed = 0, rejected = 0;
-    double least = 2, most = 0;
+    int passed = 0, rejected = 0, close = 0;
+    double least = 2, most = 0, close_least = 2, close_most = 0;
     for (int t = 0; t < 20000; ++t) {
         double c[3];
         random_unit(rng, c);
-        const double spread = uni(0, 0.5), stretch = uni(0, 0.1);
+        const double spread = uni(0, 0.5), stretch = t % 2 == 0 ? uni(0, 0.1) : uni(0, 0.02);
         std::int32_t n[3][3];
         double d[3][3];
         for (int k = 0; k < 3; ++k) {
@@ -552,11 +577,14 @@ TEST(Illumination, NearUnitTrianglesKeepTheSeriesInRange) {
                 d[k][a] = n[k][a] / double(1 << 30);
             }
         }
-        if (!detail::DirectionalPhong<1>::near_unit(n)) {
+        bool series = true;
+        if (!detail::DirectionalPhong<1>::near_unit(n, series)) {
             ++rejected;
+            EXPECT_FALSE(series);
             continue;
         }
         ++passed;
+        close += series ? 1 : 0;
         for (int s = 0; s < 50; ++s) {
             double w[3] = {uni(0, 1), uni(0, 1), uni(0, 1)};
             if (s < 3) {  // the corners themselves
@@ -575,11 +603,20 @@ TEST(Illumination, NearUnitTrianglesKeepTheSeriesInRange) {
             most = std::max(most, xx);
             ASSERT_GE(xx, 15.0 / 16) << "triangle " << t;
             ASSERT_LE(xx, 17.0 / 16) << "triangle " << t;
+            if (series) {
+                close_least = std::min(close_least, xx);
+                close_most = std::max(close_most, xx);
+                ASSERT_GE(xx, 39.0 / 40) << "triangle " << t;
+                ASSERT_LE(xx, 41.0 / 40) << "triangle " << t;
+            }
         }
     }
-    std::printf("near_unit: %d of %d triangles passed, their |n|² from %.4f to %.4f\n", passed, passed + rejected, least, most);
+    std::printf("near_unit: %d of %d triangles passed, their |n|² from %.4f to %.4f; %d within 1/40 (series), from %.4f to %.4f\n", passed,
+                passed + rejected, least, most, close, close_least, close_most);
     EXPECT_GT(passed, 2000);
     EXPECT_GT(rejected, 2000);
+    EXPECT_GT(close, 1000);
+    EXPECT_GT(passed - close, 1000);
 }
 
 // DirectionalPhong::highlight_free: a triangle it passes shows no highlight anywhere. Over random triangles

@@ -341,6 +341,7 @@ struct DirectionalPhong {
         bool view = false;  // the view's coefficients formed (specular, and a highlight can show)
         std::uint32_t lip = 0;  // with view: how fast R·V can grow along a run (growth()); 0: unknown
         bool unit = false;      // every pixel's |n|² within 1/16 of 1 (near_unit()): a coarse root by series
+        bool close = false;     // with unit: within 1/40 (near_unit()'s series), the series to e² (series_root<Close>)
         bool lit = false;       // with unit: every pixel's n·L positive (lit()): not tested per pixel
         std::uint32_t length = short_run;  // pixels per run at most: long_run where its error bounds hold (above)
     };
@@ -498,18 +499,36 @@ struct DirectionalPhong {
         return lip >= (std::uint64_t{1} << 31) ? 1u << 31 : static_cast<std::uint32_t>(lip);
     }
     // Whether every convex combination x of a triangle's corner normals n[k] (q2_30 raw, |n_k|² < 2^61) has
-    // |x|² within 1/16 of 1, the series' range in run_ndl (the pixels' |n|² are such combinations, as the
-    // planes interpolate them): |x|² lies between the least pairwise product n_j·n_k (j = k included) and
-    // the greatest |n_k|². In 32 bits from the normals' high halves (2^-14 units: each product within 2^-11
-    // of the exact one, against a margin of 2^-10): a few instructions per triangle, not six dot64.
+    // |x|² within 1/16 of 1 (the pixels' |n|² are such combinations, as the planes interpolate them: the runs'
+    // bounds, RunSteps::length): |x|² lies between the least pairwise product n_j·n_k (j = k included) and
+    // the greatest |n_k|². series: whether every |x|² is within 1/40 of 1 as well, series_root's range, by
+    // the closer bound |x|² = Σ w_k |n_k|² - Σ_{j<k} w_j w_k |n_j - n_k|² >= min |n_k|² - f, where
+    // f <= min(c_max / 3, c_sum / 4) over the c_jk = |n_j - n_k|² (Σ_{j<k} w_j w_k <= 1/3, each w_j w_k <=
+    // 1/4): a sphere's triangles 11° across pass it, where their least pairwise product is 1/50 below 1.
+    // In 32 bits from the normals' high halves (2^-14 units: each product within 2^-11 of the exact one,
+    // against a margin of 2^-10; each c_jk, from four, within 2^-9, against 2^-8): a few instructions per
+    // triangle, not six dot64.
     static constexpr bool near_unit(const std::int32_t (&n)[3][3]) {
+        bool series = false;
+        return near_unit(n, series);
+    }
+    [[gnu::noinline]] static constexpr bool near_unit(const std::int32_t (&n)[3][3], bool& series) {
         std::int32_t h[3][3];
         for (int k = 0; k < 3; ++k)
             for (int a = 0; a < 3; ++a) h[k][a] = n[k][a] >> 16;  // |h| < 2^14.5: a sum of three products below 2^31
         auto dot = [&](int j, int k) { return h[j][0] * h[k][0] + h[j][1] * h[k][1] + h[j][2] * h[k][2]; };
-        constexpr std::int32_t lo = (15 << 24) + (1 << 18), hi_ = (17 << 24) - (1 << 18);  // 1 = 2^28
-        auto in = [&](int k) { return dot(k, k) >= lo && dot(k, k) <= hi_; };  // (the pairs include each with itself)
-        return in(0) && in(1) && in(2) && dot(0, 1) >= lo && dot(0, 2) >= lo && dot(1, 2) >= lo;
+        constexpr std::int32_t one = 1 << 28, lo = one - one / 16 + (1 << 18), hi_ = one + one / 16 - (1 << 18);
+        const std::int32_t d00 = dot(0, 0), d11 = dot(1, 1), d22 = dot(2, 2), d01 = dot(0, 1), d02 = dot(0, 2), d12 = dot(1, 2);
+        auto in = [&](std::int32_t d) { return d >= lo && d <= hi_; };  // (the pairs include each with itself)
+        series = false;
+        if (!(in(d00) && in(d11) && in(d22) && d01 >= lo && d02 >= lo && d12 >= lo)) return false;
+        // (Each c_jk at most 2^27 here, each |n_k|² within 1/16 of 2^28: no sum below overflows.)
+        const std::int32_t c01 = d00 + d11 - 2 * d01, c02 = d00 + d22 - 2 * d02, c12 = d11 + d22 - 2 * d12;
+        const std::int32_t least = d00 < d11 ? (d00 < d22 ? d00 : d22) : (d11 < d22 ? d11 : d22);
+        const std::int32_t most = max3(d00, d11, d22), c_max = max3(c01, c02, c12);
+        const std::int32_t room = least - (one - one / 40 + (1 << 20));  // |x|² >= 1 - 1/40 where f <= room
+        series = most <= one + one / 40 - (1 << 18) && room >= 0 && (3 * room >= c_max || 4 * room >= c01 + c02 + c12);
+        return true;
     }
     // Whether every pixel of a triangle with corner normals n[k] (q2_30 raw, |n_k|² < 2^61) has n·L > 0 as the
     // runs form it: n·L is at least 2^-14 at each corner, so at least that at every convex combination, far
@@ -549,12 +568,12 @@ struct DirectionalPhong {
     // run_ndl<true, Unit> before its last shift: coarse N·L with 29 fraction bits, for a ramp's entry alone
     // (PhongSpans::entry29 rounds it as entry() rounds the 27-bit value: one shift fewer per pixel).
     // Lit: a > 0 known (RunSteps::lit).
-    template <bool Unit = false, bool Lit = false>
+    template <bool Unit = false, bool Lit = false, bool Close = false>
     [[gnu::always_inline]] static constexpr std::uint32_t run_ndl29(std::uint32_t nn, std::int32_t a, int& h, std::uint32_t& rn) {
         if (!Lit && a <= 0) return 0;
         if constexpr (Unit) {
             h = 0;
-            rn = series_root(nn);
+            rn = series_root<mul_wide_by_halves, Close>(nn);
             return hi(static_cast<std::uint32_t>(a), rn);
         }
         // nn in [2^22, 2^31): shifted by an even 2h to [2^30, 2^32), rsqrt31's range.
@@ -563,10 +582,11 @@ struct DirectionalPhong {
         return hi(static_cast<std::uint32_t>(a), rn) << h;
     }
     // 2^31 / sqrt(nn / 2^30) for nn within 1/16 of 2^30, from the series 1/sqrt(1 - e) = 1 + e/2 + 3e²/8 +
-    // 5e³/16 + ... at e = 1 - nn / 2^30 (the rest below 2^-17.7): no table, no Newton step. Its powers in
-    // 64-bit products' high words, or, where those are emulated (ARMv6-M: Narrow), from e's high bits in
-    // 32-bit products (|e >> 11| <= 2^15; their roundings near 2^-23).
-    template <bool Narrow = mul_wide_by_halves>
+    // 5e³/16 + ... at e = 1 - nn / 2^30 (the rest below 2^-17.7): no table, no Newton step. Close: nn within
+    // 1/40 of 2^30, the series to its e² term (the rest below 5|e|³/16 (1 + 2|e|): 2^-17.6, two products
+    // fewer). Its powers in 64-bit products' high words, or, where those are emulated (ARMv6-M: Narrow),
+    // from e's high bits in 32-bit products (|e >> 11| <= 2^15; their roundings near 2^-23).
+    template <bool Narrow = mul_wide_by_halves, bool Close = false>
     [[gnu::always_inline]] static constexpr std::uint32_t series_root(std::uint32_t nn) {
         // (Products and sums modulo 2^32: no overflow to fear where an nn lay outside the range.)
         auto u = [](std::int32_t x) { return static_cast<std::uint32_t>(x); };
@@ -575,12 +595,13 @@ struct DirectionalPhong {
         if constexpr (Narrow) {
             const std::int32_t eh = e >> 11;  // e · 2^19
             e2 = static_cast<std::int32_t>((u(eh) * u(eh)) >> 10);
-            e3 = static_cast<std::int32_t>(u(e2 >> 5) * u(eh)) >> 16;
+            if constexpr (!Close) e3 = static_cast<std::int32_t>(u(e2 >> 5) * u(eh)) >> 16;
         } else {
             e2 = static_cast<std::int32_t>(mul_wide(e, e) >> 32);
-            e3 = static_cast<std::int32_t>(mul_wide(e2, e) >> 32);
+            if constexpr (!Close) e3 = static_cast<std::int32_t>(mul_wide(e2, e) >> 32);
         }
-        return (1u << 31) + u(e) + 3 * u(e2) + 10 * u(e3);  // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
+        if constexpr (Close) return (1u << 31) + u(e) + 3 * u(e2);  // 2^31 (1 + e/2 + 3e²/8)
+        return (1u << 31) + u(e) + 3 * u(e2) + 10 * u(e3);          // 2^31 (1 + e/2 + 3e²/8 + 5e³/16)
     }
     template <bool Clamp = true>
     [[gnu::always_inline]] static constexpr std::uint32_t ndl_of(std::int32_t a, int h, std::uint32_t rn) {

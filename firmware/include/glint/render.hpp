@@ -359,14 +359,8 @@ struct PhongSpans {
             const std::uint32_t dz = Depth ? step[0] : 0;
             if (ramp == nullptr) {
                 runs_without_ramp<Test>(p, z, zacc, dz, row, c0, c1);
-            } else if (steps->view) {
-                if (coarse_root && steps->unit && steps->lit) runs<Test, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
-                else if (coarse_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
-                else runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
             } else {
-                if (coarse_root && steps->unit && steps->lit) runs<Test, false, true, true, true>(p, z, zacc, dz, row, c0, c1);
-                else if (coarse_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
-                else runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
+                runs_with_ramp<Test>(p, z, zacc, dz, row, c0, c1);
             }
             return true;
         }
@@ -403,17 +397,19 @@ struct PhongSpans {
     {
         if (!Depth || steps == nullptr || ramp == nullptr) return false;
         if (steps->view) {
-            if (coarse_root && steps->unit && steps->lit) rows_of<true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
+            if (close_series && steps->unit && steps->lit && steps->close) rows_of<true, true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
+            else if (coarse_root && steps->unit && steps->lit) rows_of<true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
             else if (coarse_root && steps->unit) rows_of<true, true, false>(row, n, spans, at, dx, dy, col, z, z_stride);
             else rows_of<true, false, false>(row, n, spans, at, dx, dy, col, z, z_stride);
         } else {
-            if (coarse_root && steps->unit && steps->lit) rows_of<false, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
+            if (close_series && steps->unit && steps->lit && steps->close) rows_of<false, true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
+            else if (coarse_root && steps->unit && steps->lit) rows_of<false, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
             else if (coarse_root && steps->unit) rows_of<false, true, false>(row, n, spans, at, dx, dy, col, z, z_stride);
             else rows_of<false, false, false>(row, n, spans, at, dx, dy, col, z, z_stride);
         }
         return true;
     }
-    template <bool Spec, bool Unit, bool Lit>
+    template <bool Spec, bool Unit, bool Lit, bool Close = false>
     [[gnu::always_inline]] void rows_of(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
                                         const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride) const {
         const std::uint32_t dz = dx[0];
@@ -421,7 +417,7 @@ struct PhongSpans {
         for (int i = 0; i < n; ++i, za += dy[0], z += z_stride) {
             const int c0 = spans[i][0], c1 = spans[i][1];
             if (c0 >= c1) continue;
-            runs<true, Spec, true, Unit, Lit>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1);
+            runs<true, Spec, true, Unit, Lit, Close>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1);
         }
     }
     // Runs of pixels: each pixel's N·L, |n|² and n·L stepped by differences here (the same values as at()'s,
@@ -436,7 +432,10 @@ struct PhongSpans {
     // entries would come out different too often (test_regression: accuracy against the judge). In a
     // triangle whose normals stay near unit length (RunSteps::unit) that root comes from a series (Unit).
     static constexpr bool coarse_root = ramp_bits<Format> <= 10;
-    template <bool Test, bool Spec, bool Ramp, bool Unit = false, bool Lit = false>
+    // The shorter series (RunSteps::close) for one light at most: with more, its walks cost the many-light
+    // per-pixel model its inlining on ARMv6-M (bench edges_phong +1.5 %).
+    static constexpr bool close_series = coarse_root && MaxLights == 1;
+    template <bool Test, bool Spec, bool Ramp, bool Unit = false, bool Lit = false, bool Close = false>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
                                           [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
         const std::uint8_t* const entries = ramp;
@@ -469,7 +468,7 @@ struct PhongSpans {
                     int h = 0;
                     std::uint32_t rn = 0;
                     // N·L: coarse with 29 fraction bits (the entry's alone), else 27 (run_ndl).
-                    std::uint32_t ndl = coarse ? Model::template run_ndl29<Unit, Lit>(nn, static_cast<std::int32_t>(a), h, rn)
+                    std::uint32_t ndl = coarse ? Model::template run_ndl29<Unit, Lit, Close>(nn, static_cast<std::int32_t>(a), h, rn)
                                                : Model::run_ndl(nn, static_cast<std::int32_t>(a), h, rn);
                     if constexpr (Spec) {
                         if ((Lit || static_cast<std::int32_t>(a) > 0) && i >= next) {
@@ -503,7 +502,21 @@ struct PhongSpans {
             c += len;
         }
     }
-    // (A function of its own: the ramp's walks, the common case, keep span()'s registers.)
+    // (Functions of their own: span()'s walk of the exact planes keeps its registers.)
+    template <bool Test>
+    [[gnu::noinline]] void runs_with_ramp(std::uint8_t* p, std::uint16_t* z, std::uint32_t zacc, std::uint32_t dz, int row, int c0, int c1) const {
+        if (steps->view) {
+            if (close_series && steps->unit && steps->lit && steps->close) runs<Test, true, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
+            else if (coarse_root && steps->unit && steps->lit) runs<Test, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
+            else if (coarse_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
+            else runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
+        } else {
+            if (close_series && steps->unit && steps->lit && steps->close) runs<Test, false, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
+            else if (coarse_root && steps->unit && steps->lit) runs<Test, false, true, true, true>(p, z, zacc, dz, row, c0, c1);
+            else if (coarse_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
+            else runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
+        }
+    }
     template <bool Test>
     [[gnu::noinline]] void runs_without_ramp(std::uint8_t* p, std::uint16_t* z, std::uint32_t zacc, std::uint32_t dz, int row, int c0, int c1) const {
         if (steps->view) runs<Test, true, false>(p, z, zacc, dz, row, c0, c1);
@@ -968,7 +981,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                         // One light: runs of pixels (DirectionalPhong::Run), where the corners' normals are below
                         // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex); with a ramp and
                         // no highlight anywhere in the triangle, by the model without its specular term.
-                        bool runs = false, free = false, near_unit = false;
+                        bool runs = false, free = false, near_unit = false, series = false;
                         std::int32_t n[3][3], q[3][3];  // the corners' normals and positions (as read, below)
                         if (model.count == 1) {
                             for (int k = 0; k < 3; ++k) {
@@ -978,7 +991,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                                 }
                             }
                             // (Corners within 1/16 of unit length are below sqrt(2): no 64-bit squares needed.)
-                            near_unit = model.near_unit(n);
+                            near_unit = model.near_unit(n, series);
                             runs = near_unit;
                             if (!runs) {
                                 std::uint64_t n_max = 0;
@@ -1002,6 +1015,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                             model.run_steps(steps, gn, gq, !free);
                             if constexpr (decltype(shade)::coarse_root) {
                                 steps.unit = phong_ramp && near_unit;
+                                steps.close = steps.unit && series;
                                 steps.lit = steps.unit && model.lit(n);
                             }
                             bool far = true;
