@@ -544,7 +544,14 @@ struct PhongSpans {
     // The same entry from N·L with 29 fraction bits (run_ndl29): the two bits more round the same way, as
     // they add less than one to a numerator that is then divided by 2^(ramp_shift - 2), a whole number.
     static constexpr std::uint32_t entry29(std::uint32_t ndl) { return (ndl + (1u << (step_bits - 1))) >> ramp_shift<Format>; }
-    [[gnu::noinline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
+    // A run's start: inlined into the walk where 64-bit products are an instruction each (Cortex-M3: M3
+    // bench_phong -24 k), a call of its own where they are emulated (ARMv6-M: there inlined, +0.3 M).
+    [[gnu::always_inline]] constexpr void start_run(typename Model::Run& run, int c, int row) const {
+        if constexpr (mul_wide_by_halves) start_run_call(run, c, row);
+        else start_run_here(run, c, row);
+    }
+    [[gnu::noinline]] constexpr void start_run_call(typename Model::Run& run, int c, int row) const { start_run_here(run, c, row); }
+    [[gnu::always_inline]] constexpr void start_run_here(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
         planes.template near<0>(c, row, n);
         if (steps->view) planes.template near<3>(c, row, q);  // (the position only for the view's polynomials)
