@@ -443,18 +443,22 @@ struct PhongSpans {
         constexpr bool coarse = Ramp && coarse_root;
         // The second differences and the linear steps: the triangle's.
         const typename Model::RunSteps& st = *steps;
-        const std::uint32_t ddn = 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
+        // Unit: |n|² kept as e = 2^30 - |n|² (the series' variable: one subtraction fewer per pixel), stepped
+        // by the negated differences.
+        const std::uint32_t ddn = Unit ? 0u - 2 * st.nn2 : 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
         for (int c = c0; c < c1;) {
             const int most = static_cast<int>(st.length);
             const int len = c1 - c > most ? most : c1 - c;
             typename Model::Run run;
             start_run(run, c, row);
-            std::uint32_t nn = run.nn[0], dn = run.nn[1] + st.nn2, a = static_cast<std::uint32_t>(run.a);
+            std::uint32_t ne = Unit ? (1u << 30) - run.nn[0] : run.nn[0], dn = Unit ? 0u - (run.nn[1] + st.nn2) : run.nn[1] + st.nn2;
+            std::uint32_t a = static_cast<std::uint32_t>(run.a);
             [[maybe_unused]] std::uint32_t next = 0;  // Spec: the run's next pixel to be tested (run_skip)
             const auto count = static_cast<std::uint32_t>(len);
             for (std::uint32_t left = count; left != 0; --left, p += Format::bytes) {
                 [&]() __attribute__((always_inline)) {
                     const std::uint32_t i = count - left;  // (counting down: no bound to hold for the compare)
+                    const std::uint32_t nn = Unit ? (1u << 30) - ne : ne;
                     if constexpr (Test) {
                         const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
                         zacc += dz;
@@ -497,7 +501,7 @@ struct PhongSpans {
                     if constexpr (Ramp) copy_entry<Format>(p, entries, coarse ? entry29(ndl) : entry(ndl));
                     else diffuse(p, ndl);
                 }();
-                nn += dn, dn += ddn, a += da;
+                ne += dn, dn += ddn, a += da;
             }
             c += len;
         }
