@@ -450,7 +450,12 @@ TEST(Ramp, HighlightFloorsDrawTheSamePixels) {
     ASSERT_NE(ro.highlight_floors, nullptr);
     const detail::DirectionalPhong<1> model(*ro.material, ps.objects.at(0).ramp_light, true);
     int raised = 0;
-    for (int e = 0; e < ramp_entries<Rgb565>; ++e) raised += ro.highlight_floors[e] > model.below ? 1 : 0;
+    for (int e = 0; e < ramp_entries<Rgb565>; ++e) {
+        raised += ro.highlight_floors[e] > model.below ? 1 : 0;
+        // may_show_from() shifts a bound left by 4 in 32 bits (each is near 2^24 at most).
+        ASSERT_LT(ro.highlight_floors[e], 1u << 28) << "entry " << e;
+    }
+    EXPECT_LT(model.below, 1u << 28);
     std::printf("standard_specular.toml, RGB565: %d of %d entries' floors above the power table's window\n", raised, ramp_entries<Rgb565>);
     EXPECT_GT(raised, ramp_entries<Rgb565> / 2);
 }

@@ -628,9 +628,10 @@ struct DirectionalPhong {
         return may_show_from(below, sv, vv);
     }
     // may_show()'s test of its bound, from its s (positive or not) and |v|²: R·V >= r0 (26 fraction bits) is
-    // s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below).
+    // s² >= r0² |v|² 2^28 = below · vv · 2^4 (below's slack: surely below). (A bound is below 2^24.1, the
+    // model's and the floors' alike, r0 at most 1 + 2^-10: shifted in 32 bits, the same product.)
     [[gnu::always_inline]] static constexpr bool may_show_from(std::uint32_t below, std::int32_t sv, std::uint32_t vv) {
-        return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= (static_cast<std::uint64_t>(mul_wide(below, vv)) << 4);
+        return sv > 0 && static_cast<std::uint64_t>(mul_wide(sv, sv)) >= static_cast<std::uint64_t>(mul_wide(below << 4, vv));
     }
     // R·V (26 fraction bits) from a positive s = R·V |v| and |v|² (at least 4 least_nn); Coarse: from
     // rsqrt31_coarse (within 2^-17).
