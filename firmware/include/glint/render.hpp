@@ -396,18 +396,22 @@ struct PhongSpans {
         requires(MaxLights == 1)
     {
         if (!Depth || steps == nullptr || ramp == nullptr) return false;
-        if (steps->view) {
-            if (close_series && steps->unit && steps->lit && steps->close) rows_of<true, true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
-            else if (coarse_root && steps->unit && steps->lit) rows_of<true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
-            else if (coarse_root && steps->unit) rows_of<true, true, false>(row, n, spans, at, dx, dy, col, z, z_stride);
-            else rows_of<true, false, false>(row, n, spans, at, dx, dy, col, z, z_stride);
-        } else {
-            if (close_series && steps->unit && steps->lit && steps->close) rows_of<false, true, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
-            else if (coarse_root && steps->unit && steps->lit) rows_of<false, true, true>(row, n, spans, at, dx, dy, col, z, z_stride);
-            else if (coarse_root && steps->unit) rows_of<false, true, false>(row, n, spans, at, dx, dy, col, z, z_stride);
-            else rows_of<false, false, false>(row, n, spans, at, dx, dy, col, z, z_stride);
-        }
+        by_steps([&]<bool Spec, bool Unit, bool Lit, bool Close>() { rows_of<Spec, Unit, Lit, Close>(row, n, spans, at, dx, dy, col, z, z_stride); });
         return true;
+    }
+    // walk.operator()<Spec, Unit, Lit, Close>() for the triangle's steps (RunSteps: view, unit, lit, close).
+    template <typename Walk>
+    [[gnu::always_inline]] void by_steps(Walk&& walk) const {
+        auto pick = [&]<bool Spec>() {
+            if constexpr (close_series) {
+                if (steps->unit && steps->lit && steps->close) return walk.template operator()<Spec, true, true, true>();
+            }
+            if (coarse_root && steps->unit && steps->lit) walk.template operator()<Spec, true, true, false>();
+            else if (coarse_root && steps->unit) walk.template operator()<Spec, true, false, false>();
+            else walk.template operator()<Spec, false, false, false>();
+        };
+        if (steps->view) pick.template operator()<true>();
+        else pick.template operator()<false>();
     }
     template <bool Spec, bool Unit, bool Lit, bool Close = false>
     [[gnu::always_inline]] void rows_of(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
@@ -432,8 +436,8 @@ struct PhongSpans {
     // entries would come out different too often (test_regression: accuracy against the judge). In a
     // triangle whose normals stay near unit length (RunSteps::unit) that root comes from a series (Unit).
     static constexpr bool coarse_root = ramp_bits<Format> <= 10;
-    // The shorter series (RunSteps::close) for one light at most: with more, its walks cost the many-light
-    // per-pixel model its inlining on ARMv6-M (bench edges_phong +1.5 %).
+    // The shorter series (RunSteps::close) for one light at most (its walks are code the many-light images
+    // carry for nothing).
     static constexpr bool close_series = coarse_root && MaxLights == 1;
     template <bool Test, bool Spec, bool Ramp, bool Unit = false, bool Lit = false, bool Close = false>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
@@ -509,17 +513,7 @@ struct PhongSpans {
     // (Functions of their own: span()'s walk of the exact planes keeps its registers.)
     template <bool Test>
     [[gnu::noinline]] void runs_with_ramp(std::uint8_t* p, std::uint16_t* z, std::uint32_t zacc, std::uint32_t dz, int row, int c0, int c1) const {
-        if (steps->view) {
-            if (close_series && steps->unit && steps->lit && steps->close) runs<Test, true, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
-            else if (coarse_root && steps->unit && steps->lit) runs<Test, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
-            else if (coarse_root && steps->unit) runs<Test, true, true, true>(p, z, zacc, dz, row, c0, c1);
-            else runs<Test, true, true>(p, z, zacc, dz, row, c0, c1);
-        } else {
-            if (close_series && steps->unit && steps->lit && steps->close) runs<Test, false, true, true, true, true>(p, z, zacc, dz, row, c0, c1);
-            else if (coarse_root && steps->unit && steps->lit) runs<Test, false, true, true, true>(p, z, zacc, dz, row, c0, c1);
-            else if (coarse_root && steps->unit) runs<Test, false, true, true>(p, z, zacc, dz, row, c0, c1);
-            else runs<Test, false, true>(p, z, zacc, dz, row, c0, c1);
-        }
+        by_steps([&]<bool Spec, bool Unit, bool Lit, bool Close>() { runs<Test, Spec, true, Unit, Lit, Close>(p, z, zacc, dz, row, c0, c1); });
     }
     template <bool Test>
     [[gnu::noinline]] void runs_without_ramp(std::uint8_t* p, std::uint16_t* z, std::uint32_t zacc, std::uint32_t dz, int row, int c0, int c1) const {
@@ -536,8 +530,9 @@ struct PhongSpans {
     }
     [[gnu::noinline]] constexpr std::uint32_t skip(std::int32_t sv, std::uint32_t vv) const { return model.run_skip(*steps, sv, vv); }
     [[gnu::noinline]] constexpr void diffuse(std::uint8_t* p, std::uint32_t ndl) const { Format::store(p, model.run_colour(ndl, 0)); }
-    // A function of its own: the model needs every register, the span's walk keeps its own.
-    [[gnu::noinline]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
+    // A function of its own: the model needs every register, the span's walk keeps its own. (Flattened: on
+    // ARMv6-M GCC otherwise calls the emulated 64-bit product out of line here, M0+ edges_phong +0.8 %.)
+    [[gnu::noinline, gnu::flatten]] constexpr void pixel(std::uint8_t* p, const std::int32_t (&n)[3], const std::int32_t (&q)[3]) const {
         Format::store(p, model(n, q));
     }
     // The ramp entry of N·L (27 fraction bits): that of the stepped u1_15 value (ndl · 4, with half a unit),
