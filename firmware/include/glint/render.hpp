@@ -331,7 +331,8 @@ struct RampSpans {
 // highlight is its entry of N·L in `ramp`, if
 // given (runs(), which steps the polynomials and tests for the highlight itself, except in a triangle where
 // none can show, whose `steps` have no view, and at the pixels a failed test rules out: run_skip). The
-// rasterizer hands over whole spans (span());
+// rasterizer hands over whole spans (span()), or with the depth test and a ramp under one light a chunk's
+// rows at once (rows(): the triangle's choices made once per chunk, M3 bench_phong -96 k);
 // the model's colour is a function of its own (it needs every register, the walk keeps its values and the
 // depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
 // fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.
@@ -388,7 +389,7 @@ struct PhongSpans {
         return true;
     }
     // A chunk's rows at once (raster.hpp's rows hook), where the runs walk them with a ramp: the triangle's
-    // choices (view, unit, lit) made once per chunk instead of once per span, and no call per span.
+    // choices (by_steps) made once per chunk instead of once per span, and no call per span.
     // (Only for one light at most: with more, the runs may still serve a frame lit by one, but the hook
     // then costs the many-light walk its layout: M0+ edges_phong +3 %.)
     [[gnu::noinline]] constexpr bool rows(int row, int n, const std::int32_t (*spans)[2], const std::uint32_t (&at)[M], const std::uint32_t (&dx)[M],
