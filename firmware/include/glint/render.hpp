@@ -360,6 +360,12 @@ struct PhongSpans {
             const std::uint32_t dz = Depth ? step[0] : 0;
             if (ramp == nullptr) {
                 runs_without_ramp<Test>(p, z, zacc, dz, row, c0, c1);
+            } else if constexpr (Test && MaxLights == 1) {
+                // A row for rows(), which the rasterizer offers first with the depth test (so this is not
+                // reached there): its walks, not a second copy of them (M3 image ~6.7 KB).
+                const std::int32_t one[1][2] = {{c0, c1}};
+                const std::uint32_t at[M] = {zacc}, dx[M] = {dz}, dy[M] = {0};
+                rows(row, 1, one, at, dx, dy, static_cast<std::uint32_t>(c0), z - c0, 0);
             } else {
                 runs_with_ramp<Test>(p, z, zacc, dz, row, c0, c1);
             }
