@@ -459,3 +459,33 @@ TEST(Ramp, HighlightFloorsDrawTheSamePixels) {
     std::printf("standard_specular.toml, RGB565: %d of %d entries' floors above the power table's window\n", raised, ramp_entries<Rgb565>);
     EXPECT_GT(raised, ramp_entries<Rgb565> / 2);
 }
+
+// DirectionalPhong::near_unit's `series` (RunSteps::close: the root's series to e²) over every triangle of
+// the benchmark sphere, in object space where the runs read the mesh's normals as they are: every one must
+// pass (bench_phong's instruction count rests on it). The teapot's share is printed beside it.
+TEST(Ramp, TheSeriesToItsSquareTermCoversTheBenchmarkSphere) {
+    auto count = [](const char* file, int& near, int& series) {
+        const sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
+        const sim::detail::PreparedScene ps = sim::detail::prepare(scene, {});
+        const MeshView& mesh = ps.objects.at(0).render_object_for<Rgb565>().mesh;
+        ASSERT_TRUE(mesh.has_normals()) << file;
+        near = series = 0;
+        for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
+            std::int32_t n[3][3];
+            for (std::uint32_t k = 0; k < 3; ++k) {
+                const Vec3<q2_30>& c = mesh.corner_normal(t, k);
+                n[k][0] = c.x.raw, n[k][1] = c.y.raw, n[k][2] = c.z.raw;
+            }
+            bool s = false;
+            near += detail::DirectionalPhong<1>::near_unit(n, s) ? 1 : 0;
+            series += s ? 1 : 0;
+        }
+        std::printf("%s: %d triangles, %d within 1/16 of unit length (near_unit), %d within 1/40 (its series)\n", file, mesh.triangle_count,
+                    near, series);
+    };
+    int near = 0, series = 0;
+    count("standard_specular.toml", near, series);
+    EXPECT_EQ(series, 1984);
+    count("teapot.toml", near, series);
+    EXPECT_GT(near, 0);
+}

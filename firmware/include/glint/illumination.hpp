@@ -504,7 +504,8 @@ struct DirectionalPhong {
     // the greatest |n_k|². series: whether every |x|² is within 1/40 of 1 as well, series_root's range, by
     // the closer bound |x|² = Σ w_k |n_k|² - Σ_{j<k} w_j w_k |n_j - n_k|² >= min |n_k|² - f, where
     // f <= min(c_max / 3, c_sum / 4) over the c_jk = |n_j - n_k|² (Σ_{j<k} w_j w_k <= 1/3, each w_j w_k <=
-    // 1/4): every triangle of the standard scene's sphere passes it (1984 triangles; the teapot's: 4 in 5).
+    // 1/4): every triangle of the standard scene's sphere passes it (1984; the teapot's: 1907 of
+    // 4032; test_features prints both and asserts the first).
     // In 32 bits from the normals' high halves (2^-14 units: each product within 2^-11 of the exact one,
     // against a margin of 2^-10; each c_jk, from four, within 2^-9, against 2^-8): a few instructions per
     // triangle, not six dot64.
