@@ -429,6 +429,119 @@ TEST(Illumination, DirectionalPhongLongRunsAgreeWithThePerPixelModel) {
     EXPECT_LT(r.most_coarse, (1u << 27) + (1u << 17) - (1u << 11));
 }
 
+// Runs started from an anchor (DirectionalPhong::Anchor: rows() starts a chunk's runs so where the runs are
+// long): a run dx columns and dy rows from the anchor (dy below 16, a chunk's rows; every pixel within m = |DX|
+// + |DY| <= 63 of the anchor, as the walk checks), its coefficients by from_anchor(): at each pixel, |n|² and
+// n·L (2^-30 units), |v|² (2^30 of v's unit squared), n·v and L·v (as the runs keep them) within 0.5 (1 + m +
+// m²) units of the exact values (a long run's bound), and its colour within the long runs' bounds (1, 9 and 11
+// units of u1_15 for n = 1, 32 and 48). Normals turning by up to some 25 degrees across 63 pixels along each
+// axis, positions read near 2^30 (as for long runs). Prints the largest error as a fraction of its bound (m > 0).
+TEST(Illumination, RunsFromAnAnchorKeepTheLongRunsBounds) {
+    using Model = detail::DirectionalPhong<1>;
+    constexpr int exponents[3] = {1, 32, 48}, bound[3] = {1, 9, 11};
+    std::mt19937 rng(53);
+    auto uni = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+    const PowerTable<> tables[] = {sim::power_table_at_run_time(exponents[0]), sim::power_table_at_run_time(exponents[1]),
+                                   sim::power_table_at_run_time(exponents[2])};
+    double worst_share = 0;  // the largest |error| / 0.5 (1 + m + m²) over the five values
+    int worst[3] = {}, pixels = 0, highlights = 0, far_pixels = 0;
+    for (int t = 0; t < 20000; ++t) {
+        double l[3];
+        random_unit(rng, l);
+        const OneLight scene = one_light(l, tables[t % 3]);
+        const Model model(scene.material, scene.lights, true);
+        ASSERT_TRUE(model.long_highlight);
+        double n0[3], p0[3];
+        random_unit(rng, n0);
+        if (t % 2 == 0) {  // near the highlight
+            for (int k = 0; k < 3; ++k) n0[k] = l[k] + (k == 2 ? 1 : 0) + uni(-0.3, 0.3);
+            const double r = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
+            for (double& c : n0) c /= r;
+        }
+        random_unit(rng, p0);
+        p0[2] = -std::abs(p0[2]) - 0.3;
+        const double scale = std::ldexp(1.0, 30) * 0.9;
+        std::int32_t n[3], gn[3], gny[3], p[3], gp[3], gpy[3];
+        for (int k = 0; k < 3; ++k) {
+            n[k] = static_cast<std::int32_t>(std::lround(n0[k] * (1 << 30)));
+            gn[k] = static_cast<std::int32_t>(std::lround(uni(-0.125, 0.125) * (1 << 30) / 63));
+            gny[k] = static_cast<std::int32_t>(std::lround(uni(-0.125, 0.125) * (1 << 30) / 63));
+            p[k] = static_cast<std::int32_t>(std::lround(p0[k] / 1.5 * scale));
+            gp[k] = static_cast<std::int32_t>(std::lround(uni(-0.025, 0.025) / 1.5 * scale / 63));
+            gpy[k] = static_cast<std::int32_t>(std::lround(uni(-0.025, 0.025) / 1.5 * scale / 63));
+        }
+        Model::RunSteps st;
+        model.run_steps(st, gn, gp);
+        st.length = Model::long_run;
+        model.row_steps(st, gny, gpy);
+        ASSERT_TRUE(st.rows);
+        // The anchor at (0, 0); the run from (dx, dy), its len pixels within m <= 63.
+        Model::Anchor an{};
+        Model::Run first{};
+        model.start_anchor(first, an, st, n, p, 0, 0);
+        const int dy = static_cast<int>(rng() % 16), len = 1 + static_cast<int>(rng() % static_cast<unsigned>(64 - dy));
+        const int room = 63 - dy, dx = -room + static_cast<int>(rng() % static_cast<unsigned>(2 * room - (len - 1) + 1));
+        Model::Run run{};
+        Model::from_anchor<true>(run, an, st, dx, dy);
+        for (int i = 0; i < len; ++i) {
+            const int x = dx + i, m = std::abs(x) + dy;
+            ASSERT_LE(m, 63);
+            std::int32_t ni[3], pi[3], vi[3];
+            for (int k = 0; k < 3; ++k) {
+                ni[k] = n[k] + x * gn[k] + dy * gny[k];
+                pi[k] = p[k] + x * gp[k] + dy * gpy[k];
+                vi[k] = -pi[k];
+            }
+            // (In doubles: the products' sum within 2^9 of its raw units, a 2^-21 of the values' units.)
+            auto dot = [](const std::int32_t (&a)[3], const std::int32_t (&b)[3]) {
+                double s = 0;
+                for (int k = 0; k < 3; ++k) s += double(a[k]) * b[k];
+                return s;
+            };
+            const auto u = static_cast<std::uint32_t>(i);
+            // The walk's values at i (the runs' Horner forms), each against the exact value in its units.
+            const struct {
+                std::uint32_t walk;
+                double exact;
+                int shift;
+            } values[] = {
+                {run.nn[0] + u * (run.nn[1] + u * st.nn2), dot(ni, ni), 30},
+                {static_cast<std::uint32_t>(run.a) + u * static_cast<std::uint32_t>(st.a1), dot(ni, model.term[0].l), 30},
+                {run.vv[0] + u * (run.vv[1] + u * st.vv2), dot(vi, vi), 30},
+                {static_cast<std::uint32_t>(run.nv[0]) + u * (static_cast<std::uint32_t>(run.nv[1]) + u * static_cast<std::uint32_t>(st.nv2)), dot(ni, vi), 31},
+                {static_cast<std::uint32_t>(run.lv) + u * static_cast<std::uint32_t>(st.lv1), dot(model.term[0].l, vi), 31},
+            };
+            const double allowed = 0.5 * (1 + m + double(m) * m);
+            for (const auto& v : values) {
+                const double exact = std::ldexp(v.exact, -v.shift);
+                // (The walk's value modulo 2^32, against the exact one: the difference as a signed 32-bit number.)
+                const std::int64_t near = std::llround(exact);
+                const double e = std::fabs(static_cast<std::int32_t>(v.walk - static_cast<std::uint32_t>(near)) + (static_cast<double>(near) - exact));
+                if (m > 0) worst_share = std::max(worst_share, e / allowed);
+                ASSERT_LE(e, allowed) << "run " << t << ", pixel " << i << " (m = " << m << ")";
+            }
+            far_pixels += m >= 48;
+            const Rgb<u1_15> want = model(ni, pi);
+            Rgb<u1_15> got;
+            if (!model.at(run, static_cast<std::uint32_t>(i), got)) continue;
+            ++pixels;
+            highlights += want.b.raw > (scene.material.ka[2].raw * 100u >> 11) + ((scene.material.kd[2].raw * 2500u) >> 11) / 2 + 200;
+            for (std::size_t c = 0; c < 3; ++c) {
+                const int d = std::abs(int{got[c].raw} - int{want[c].raw});
+                worst[t % 3] = std::max(worst[t % 3], d);
+                ASSERT_LE(d, bound[t % 3]) << "run " << t << ", pixel " << i << ", channel " << c;
+            }
+        }
+    }
+    std::printf("runs from an anchor: %d pixels (%d with a highlight, %d at m >= 48), worst %d / %d / %d units of u1_15 for n = %d / %d / %d; "
+                "the values' largest error %.3f of 0.5 (1 + m + m²)\n",
+                pixels, highlights, far_pixels, worst[0], worst[1], worst[2], exponents[0], exponents[1], exponents[2], worst_share);
+    EXPECT_GT(pixels, 300000);
+    EXPECT_GT(highlights, 20000);
+    EXPECT_GT(far_pixels, 20000);
+    EXPECT_LE(worst_share, 1.0);
+}
+
 // Coarse N·L (run_ndl<true>, the ramp's pixels; not clamped to 1) where the normal points at the light, n·L
 // = |n| up to the runs' rounding: over |n|² across the runs' range and, near unit length, by the series in
 // both forms, below 1 + 2^-10 - 2^-16, which a ramp entry of 2^-10 or wider (PhongSpans::entry) rounds to

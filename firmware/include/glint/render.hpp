@@ -425,10 +425,11 @@ struct PhongSpans {
                                         const std::uint32_t (&dy)[M], std::uint32_t col, std::uint16_t* z, int z_stride) const {
         const std::uint32_t dz = dx[0];
         std::uint32_t za = at[0] - col * dz;  // the depth at column 0 of the row (modulo 2^32, as the spans' starts)
+        typename Model::Anchor an;  // (the chunk's runs from one anchor where they can: DirectionalPhong::Anchor)
         for (int i = 0; i < n; ++i, za += dy[0], z += z_stride) {
             const int c0 = spans[i][0], c1 = spans[i][1];
             if (c0 >= c1) continue;
-            runs<true, Spec, true, Unit, Lit, Close>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1);
+            runs<true, Spec, true, Unit, Lit, Close, true>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1, &an);
         }
     }
     // Runs of pixels: each pixel's N·L, |n|² and n·L stepped by differences here (the same values as at()'s,
@@ -446,9 +447,12 @@ struct PhongSpans {
     // The shorter series (RunSteps::close) for one light at most (its walks are code the many-light images
     // carry for nothing).
     static constexpr bool close_series = coarse_root && MaxLights == 1;
-    template <bool Test, bool Spec, bool Ramp, bool Unit = false, bool Lit = false, bool Close = false>
+    // Rows: rows_of()'s, whose runs may start from the chunk's anchor (an) where the triangle's steps allow
+    // (RunSteps::rows) and the run's pixels are near enough to it (DirectionalPhong::Anchor).
+    template <bool Test, bool Spec, bool Ramp, bool Unit = false, bool Lit = false, bool Close = false, bool Rows = false>
     [[gnu::always_inline]] void runs(std::uint8_t* p, [[maybe_unused]] std::uint16_t* z, [[maybe_unused]] std::uint32_t zacc,
-                                          [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1) const {
+                                          [[maybe_unused]] const std::uint32_t dz, int row, int c0, int c1,
+                                          [[maybe_unused]] typename Model::Anchor* an = nullptr) const {
         const std::uint8_t* const entries = ramp;
         [[maybe_unused]] const std::uint32_t below = model.below;
         constexpr bool coarse = Ramp && coarse_root;
@@ -461,7 +465,15 @@ struct PhongSpans {
             const int most = static_cast<int>(st.length);
             const int len = c1 - c > most ? most : c1 - c;
             typename Model::Run run;
-            start_run(run, c, row);
+            if constexpr (Rows) {
+                constexpr int reach = static_cast<int>(Model::long_run) - 1;  // the least m of a long run's bound
+                const int dx = c - an->c, dy = row - an->row;
+                if (!st.rows) start_run(run, c, row);
+                else if (an->set && dy - dx <= reach && dy + dx + len - 1 <= reach) Model::template from_anchor<Spec>(run, *an, st, dx, dy);
+                else start_anchor(run, *an, c, row);
+            } else {
+                start_run(run, c, row);
+            }
             std::uint32_t ne = Unit ? (1u << 30) - run.nn[0] : run.nn[0], dn = Unit ? 0u - (run.nn[1] + st.nn2) : run.nn[1] + st.nn2;
             std::uint32_t a = static_cast<std::uint32_t>(run.a);
             [[maybe_unused]] std::uint32_t next = 0;  // Spec: the run's next pixel to be tested (run_skip)
@@ -557,6 +569,14 @@ struct PhongSpans {
         else start_run_here(run, c, row);
     }
     [[gnu::noinline]] constexpr void start_run_call(typename Model::Run& run, int c, int row) const { start_run_here(run, c, row); }
+    // start_run() with the run made the anchor (once or so per chunk: a call of its own).
+    [[gnu::noinline]] constexpr void start_anchor(typename Model::Run& run, typename Model::Anchor& an, int c, int row) const {
+        std::int32_t n[3], q[3] = {};
+        planes.template near<0>(c, row, n);
+        if (steps->view) planes.template near<3>(c, row, q);
+        model.start_anchor(run, an, *steps, n, q, c, row);
+    }
+
     [[gnu::always_inline]] constexpr void start_run_here(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
         planes.template near<0>(c, row, n);
@@ -1039,6 +1059,14 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                                 steps.lip = model.growth(n, q, gn, gq, far);
                             }
                             if (near_unit && far && (!steps.view || model.long_highlight)) steps.length = model.long_run;
+                            if constexpr (MaxLights == 1 && F.depth_test) {
+                                // The chunks' run starts from anchors (rows(): with a ramp), where the runs are long.
+                                if (phong_ramp && steps.length == model.long_run) {
+                                    const std::int32_t gny[3] = {planes.step_y[0], planes.step_y[1], planes.step_y[2]},
+                                                       gqy[3] = {planes.step_y[3], planes.step_y[4], planes.step_y[5]};
+                                    model.row_steps(steps, gny, gqy);
+                                }
+                            }
                             shade.steps = &steps;
                             if (phong_ramp) {
                                 shade.ramp = obj.ramp;
