@@ -329,8 +329,8 @@ struct DirectionalPhong {
     // (long_highlight): the error of 0.5·(1 + 63 + 63²) units is then below 2^-18.8 of |n|² and 2^-17 of
     // |v|², as the short runs' general bounds, but 16 times a short run's near unit length, which a highlight
     // amplifies by n (test_illumination: n = 32 in long runs within 9 units of u1_15, 5 in short ones; n = 48
-    // within 11, below the short runs' 12 at n = 1000). Longer runs mean fewer starts (start_run: some 70
-    // instructions on Cortex-M3) and longer skips (run_skip).
+    // within 11, below the short runs' 12 at n = 1000). Longer runs mean fewer starts and longer skips
+    // (run_skip), and with rows() their starts from an anchor (Anchor, below).
     // The coefficients that do not depend on the run's start (those of i², and of i in the linear ones) are
     // formed once per triangle (RunSteps).
     static constexpr std::uint32_t short_run = 16, long_run = 64;
