@@ -467,11 +467,18 @@ struct PhongSpans {
             const int len = c1 - c > most ? most : c1 - c;
             typename Model::Run run;
             if constexpr (Rows) {
-                constexpr int reach = static_cast<int>(Model::long_run) - 1;  // the least m of a long run's bound
-                const int dx = c - an->c, dy = row - an->row;
-                if (!st.rows) start_run(run, c, row);
-                else if (an->set && dy - dx <= reach && dy + dx + len - 1 <= reach) Model::template from_anchor<Spec>(run, *an, st, dx, dy);
-                else start_anchor(run, *an, c, row);
+                // Every pixel of the run within m = |dx| + dy <= reach of the anchor (dy >= 0: the rows go down).
+                constexpr int reach = static_cast<int>(Model::long_run) - 1;  // the greatest m of a long run's bound
+                bool started = false;
+                if (!st.rows) {
+                    start_run(run, c, row);
+                    started = true;
+                } else if (an->set) {  // (an's pixel read only once set)
+                    const int dx = c - an->c, dy = row - an->row;
+                    started = dy - dx <= reach && dy + dx + len - 1 <= reach;
+                    if (started) Model::template from_anchor<Spec>(run, *an, st, dx, dy);
+                }
+                if (!started) start_anchor(run, *an, c, row);
             } else {
                 start_run(run, c, row);
             }
