@@ -459,9 +459,8 @@ struct DirectionalPhong {
     }
     // Run starts from an anchor, in 32 bits: where a triangle has long runs (RunSteps::rows), a run starting dx
     // columns and dy rows from the anchor (a run started exactly by start_anchor()) takes its coefficients
-    // from the anchor's polynomials in dx and dy (from_anchor(), the rows stepped by next_row()) instead of
-    // from its first pixel's vectors: a few 32-bit products instead of the planes' values and eight 64-bit
-    // dot products. Each coefficient of those polynomials (those of 1, dx and dy at the anchor, those of dx²,
+    // from the anchor's polynomials in dx and dy (from_anchor()) instead of from its first pixel's vectors:
+    // a few 32-bit products instead of the planes' values and eight 64-bit dot products. Each coefficient of those polynomials (those of 1, dx and dy at the anchor, those of dx²,
     // dx·dy and dy² the triangle's) is exact in 64 bits and rounded once, so a pixel (DX, DY) from the anchor
     // is within 0.5·(1 + |DX| + |DY| + DX² + |DX·DY| + DY²) <= 0.5·(1 + m + m²) units of exact, m = |DX| + |DY|:
     // where every pixel of the run has m <= long_run - 1 (the walk's check), within a long run's bound

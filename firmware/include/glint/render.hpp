@@ -333,7 +333,7 @@ struct RampSpans {
 // none can show, whose `steps` have no view, and at the pixels a failed test rules out: run_skip). The
 // rasterizer hands over whole spans (span()), or with the depth test and a ramp under one light a chunk's
 // rows at once (rows(): the triangle's choices made once per chunk, M3 bench_phong -96 k; where the runs
-// are long, each run's polynomials from the chunk's anchor, DirectionalPhong::Anchor: M3 -59 k, M0+ -1.6 M);
+// are long, each run's polynomials from the chunk's anchor, DirectionalPhong::Anchor: M3 -57 k, M0+ -1.6 M);
 // the model's colour is a function of its own (it needs every register, the walk keeps its values and the
 // depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
 // fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.
@@ -584,7 +584,6 @@ struct PhongSpans {
         if (steps->view) planes.template near<3>(c, row, q);
         model.start_anchor(run, an, *steps, n, q, c, row);
     }
-
     [[gnu::always_inline]] constexpr void start_run_here(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
         planes.template near<0>(c, row, n);
