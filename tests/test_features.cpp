@@ -227,7 +227,8 @@ TEST(Features, DirectionalPhongPathAgreesWithTheGeneralOne) {
 // where object and view space are one (every pose here is rigid: asserted): within one RGB565 level, at most
 // 0.1 % of the pixels different. near_plane.toml under a directional light instead of its point light, tilted,
 // with its floor as two triangles that the guard band leaves wider than the runs take (the general path).
-std::vector<std::uint8_t> draw_phong(const sim::Scene& scene, bool moved_to_view_space) {
+// (unit_flags: the mesh's RenderObject::unit_flags given, else left for render() to form.)
+std::vector<std::uint8_t> draw_phong(const sim::Scene& scene, bool moved_to_view_space, bool unit_flags = true) {
     sim::RenderOptions opt;
     opt.shading = sim::Shading::phong;
     opt.frame = 3;
@@ -237,6 +238,8 @@ std::vector<std::uint8_t> draw_phong(const sim::Scene& scene, bool moved_to_view
     for (const auto& o : ps.objects) {
         RenderObject ro = o.render_object_for<Rgb565>();
         EXPECT_TRUE(object_space(ro.model_view, ro.normal_matrix).rigid) << scene.source;
+        EXPECT_NE(ro.unit_flags, nullptr) << scene.source;  // (Phong: prepared with them)
+        if (!unit_flags) ro.unit_flags = nullptr;
         const MeshView& m = ro.mesh;
         std::vector<Vec3<q16_16>> pos(m.positions, m.positions + m.vertex_count);
         std::vector<Vec3<q2_30>> nrm(m.normals, m.normals + m.normal_count), faces;
@@ -253,6 +256,7 @@ std::vector<std::uint8_t> draw_phong(const sim::Scene& scene, bool moved_to_view
             ro.model_view = Affine{{{q16_16::one(), {}, {}}, {{}, q16_16::one(), {}}, {{}, {}, q16_16::one()}}, {}};
             ro.normal_matrix = NormalMatrix{{{q2_30::one(), {}, {}}, {{}, q2_30::one(), {}}, {{}, {}, q2_30::one()}}};
             ro.eye = nullptr;  // (the culling's eye: derived from the identity pose)
+            ro.unit_flags = nullptr;  // (the flags are the mesh's: render() forms them for the moved normals)
         }
         std::vector<VertexScratch> scratch(pos.size());
         render(ro, ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},
@@ -282,6 +286,22 @@ TEST(Features, PhongInObjectSpaceAgreesWithTheMeshMovedToViewSpace) {
         std::printf("%s: %zu of %zu pixels differ, by at most %d RGB565 level(s)\n", scene.source.c_str(), d.pixels, x.size() / 2, d.max_level);
         EXPECT_LE(d.max_level, 1) << scene.source;
         EXPECT_LE(d.pixels * 1000, x.size() / 2) << scene.source << ": more than 0.1 % of the pixels differ";
+    }
+}
+
+// The mesh's unit flags (unit_flags.hpp: what render() would find per triangle, from the prepared mesh as a
+// baked scene has them from the compiler) draw the same pixels as render() forming them itself, bit for bit:
+// the scenes above, near_plane.toml's clipped triangles among them (those form their own).
+TEST(Features, UnitFlagsDrawTheSamePixels) {
+    for (const char* file : {"standard_specular.toml", "teapot.toml", "exponents.toml", "coarse_highlight.toml", "oled_turntable.toml", "near_plane.toml"}) {
+        sim::Scene scene = sim::load_scene(std::string(GLINT_SCENES) + "/" + file);
+        scene.lights.resize(1);  // (Phong's runs: one directional light)
+        if (scene.lights[0].kind != sim::LightKind::directional) {
+            scene.lights[0].kind = sim::LightKind::directional;
+            scene.lights[0].direction = {0.3, 1, 0.6};
+        }
+        const std::vector<std::uint8_t> with = draw_phong(scene, false), without = draw_phong(scene, false, false);
+        EXPECT_TRUE(with == without) << file;
     }
 }
 
@@ -470,6 +490,8 @@ TEST(Ramp, TheSeriesToItsSquareTermCoversTheBenchmarkSphere) {
         const MeshView& mesh = ps.objects.at(0).render_object_for<Rgb565>().mesh;
         ASSERT_TRUE(mesh.has_normals()) << file;
         near = series = 0;
+        std::vector<std::uint8_t> flags(unit_flags_bytes(mesh.triangle_count));
+        unit_flags(mesh, flags.data());
         for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
             std::int32_t n[3][3];
             for (std::uint32_t k = 0; k < 3; ++k) {
@@ -477,8 +499,10 @@ TEST(Ramp, TheSeriesToItsSquareTermCoversTheBenchmarkSphere) {
                 n[k][0] = c.x.raw, n[k][1] = c.y.raw, n[k][2] = c.z.raw;
             }
             bool s = false;
-            near += detail::DirectionalPhong<1>::near_unit(n, s) ? 1 : 0;
+            const bool u = detail::DirectionalPhong<1>::near_unit(n, s);
+            near += u ? 1 : 0;
             series += s ? 1 : 0;
+            ASSERT_EQ(unit_flag(flags.data(), t), (u ? 1u : 0u) | (s ? 2u : 0u)) << file << ", triangle " << t;  // (unit_flags.hpp)
         }
         std::printf("%s: %d triangles, %d within 1/16 of unit length (near_unit), %d within 1/40 (its series)\n", file, mesh.triangle_count,
                     near, series);

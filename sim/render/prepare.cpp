@@ -109,6 +109,7 @@ RenderObject PreparedObject::render_object() const {
     ro.shading = core_shading();
     ro.cull_backfaces = desc->cull_backfaces;
     ro.perspective_correct = desc->perspective_correct;
+    ro.unit_flags = unit_flags.empty() ? nullptr : unit_flags.data();
     return ro;
 }
 
@@ -220,6 +221,12 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
                 }
             }
             if (same) o.vertex_normals = std::move(per_vertex);
+        }
+        // Phong: which triangles keep their normals near unit length (glint/unit_flags.hpp), as a baked scene
+        // has them from the compiler.
+        if (o.shading == Shading::phong) {
+            o.unit_flags.resize(unit_flags_bytes(o.view().triangle_count));
+            unit_flags(o.view(), o.unit_flags.data());
         }
 
         // Model: scale, rotate x, y, z, translate; then the turntable spin about world y and the tilt about x.

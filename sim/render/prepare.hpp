@@ -45,6 +45,7 @@ struct PreparedObject {
         std::vector<std::uint32_t> floors;
     };
     mutable std::vector<Ramp> ramps;
+    std::vector<std::uint8_t> unit_flags;  // Phong with normals: unit_flags(view()) (glint/unit_flags.hpp), else empty
     MeshView view() const;
     glint::Shading core_shading() const;
     RenderObject render_object() const;  // what glint::render draws, without a colour ramp

@@ -10,6 +10,8 @@
 //       static constexpr Rgb<u1_15> background;    static constexpr int max_vertices;
 //   - render_baked() draws one frame with glint::render<features>: the same code the host runs with all
 //     features, specialised to what the scene uses. The caller owns and clears the frame and depth buffers.
+//   - What render() would otherwise form at run time is made by the compiler, for the objects that use it:
+//     colour ramps and highlight floors (ramp.hpp), Phong's unit flags (unit_flags.hpp).
 #pragma once
 
 #include <cstdint>
@@ -19,6 +21,7 @@
 #include "glint/features.hpp"
 #include "glint/detail/fill.hpp"
 #include "glint/render.hpp"
+#include "glint/unit_flags.hpp"
 
 namespace glint {
 
@@ -101,6 +104,31 @@ constexpr const std::uint32_t* baked_floors_at(int i, std::index_sequence<I...>)
     return floors[i];
 }
 
+// The unit flags (unit_flags.hpp) of the objects drawn with Phong under directional lights, made by the
+// compiler: two bits per triangle. (Told by the normals' count, not their address: a constant expression
+// must not compare an address with null.)
+template <typename Scene>
+constexpr bool baked_has_unit_flags(std::size_t i) {
+    const BakedObject& o = Scene::objects[i];
+    return Scene::features.phong && Scene::features.phong_directional && o.shading == Shading::phong && o.mesh.normal_count > 0;
+}
+template <typename Scene, std::size_t I>
+inline constexpr UnitFlags<unit_flags_bytes(Scene::objects[I].mesh.triangle_count)> baked_unit_flags =
+    make_unit_flags<unit_flags_bytes(Scene::objects[I].mesh.triangle_count)>(Scene::objects[I].mesh);
+template <typename Scene, std::size_t I>
+constexpr const std::uint8_t* baked_unit_flags_of() {
+    if constexpr (baked_has_unit_flags<Scene>(I)) {
+        return baked_unit_flags<Scene, I>.bytes;
+    } else {
+        return nullptr;
+    }
+}
+template <typename Scene, std::size_t... I>
+constexpr const std::uint8_t* baked_unit_flags_at(int i, std::index_sequence<I...>) {
+    constexpr const std::uint8_t* flags[] = {baked_unit_flags_of<Scene, I>()...};
+    return flags[i];
+}
+
 // Object i of a baked scene in pose f, as render() takes it.
 template <typename Scene>
 constexpr RenderObject baked_object(int i, int f) {
@@ -118,6 +146,8 @@ constexpr RenderObject baked_object(int i, int f) {
     if constexpr (Scene::features.gouraud_ramp || Scene::features.phong_ramp) ro.ramp = baked_ramp_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
     if constexpr (Scene::features.phong_ramp && Scene::features.phong_specular)
         ro.highlight_floors = baked_floors_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
+    if constexpr (Scene::features.phong && Scene::features.phong_directional)
+        ro.unit_flags = baked_unit_flags_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
     return ro;
 }
 }  // namespace detail

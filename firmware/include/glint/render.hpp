@@ -48,6 +48,7 @@
 #include "glint/ramp.hpp"
 #include "glint/raster.hpp"
 #include "glint/transform.hpp"
+#include "glint/unit_flags.hpp"
 #include "glint/vec3.hpp"
 
 namespace glint {
@@ -74,6 +75,9 @@ struct RenderObject {
     // least R·V per entry whose highlight changes the entry's colour; null: every highlight the power table
     // gives is drawn.
     const std::uint32_t* highlight_floors = nullptr;
+    // Phong: unit_flags(mesh) (unit_flags.hpp), which render() then reads instead of forming them per
+    // triangle; null: formed.
+    const std::uint8_t* unit_flags = nullptr;
     Shading shading = Shading::gouraud;
     bool cull_backfaces = true;
     bool perspective_correct = false;
@@ -1031,7 +1035,14 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                                 }
                             }
                             // (Corners within 1/16 of unit length are below sqrt(2): no 64-bit squares needed.)
-                            near_unit = model.near_unit(n, series);
+                            // (The mesh's flags where the corners are the source triangle's, as the mesh holds them.)
+                            if (identity && pose.rigid && obj.unit_flags != nullptr) {
+                                const unsigned f = unit_flag(obj.unit_flags, t);
+                                near_unit = (f & 1u) != 0;
+                                series = (f & 2u) != 0;
+                            } else {
+                                near_unit = model.near_unit(n, series);
+                            }
                             runs = near_unit;
                             if (!runs) {
                                 std::uint64_t n_max = 0;
