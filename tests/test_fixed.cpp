@@ -77,6 +77,23 @@ TEST(Fixed, ConvertRoundsAndSaturates) {
     EXPECT_EQ(convert<q2_30>(q20_12::from_real(3.0)).raw, INT32_MAX);
 }
 
+// sub_saturated: the 64-bit difference saturated to 32 bits (saturate()), at the range's ends and over random
+// pairs of every magnitude.
+TEST(Integer, SubtractionSaturatesAsTheWideDifference) {
+    constexpr std::int32_t lo = std::numeric_limits<std::int32_t>::min(), hi = std::numeric_limits<std::int32_t>::max();
+    auto check = [](std::int32_t a, std::int32_t b) {
+        ASSERT_EQ(detail::sub_saturated(a, b), detail::saturate<std::int32_t>(std::int64_t{a} - b)) << a << " - " << b;
+    };
+    for (const std::int32_t a : {lo, lo + 1, -1, 0, 1, hi - 1, hi})
+        for (const std::int32_t b : {lo, lo + 1, -1, 0, 1, hi - 1, hi}) check(a, b);
+    std::mt19937 rng(5);
+    for (int i = 0; i < 100000; ++i) {
+        const auto a = static_cast<std::int32_t>(rng()) >> (rng() % 32), b = static_cast<std::int32_t>(rng()) >> (rng() % 32);
+        check(a, b);
+    }
+    static_assert(detail::sub_saturated(lo, 1) == lo && detail::sub_saturated(hi, -1) == hi && detail::sub_saturated(5, 7) == -2);
+}
+
 TEST(Integer, BitLengthAndIsqrt) {
     for (int b = 0; b < 64; ++b)
         for (std::uint64_t v : {std::uint64_t{1} << b, (std::uint64_t{1} << b) | 1u, (std::uint64_t{1} << b) - 1}) {

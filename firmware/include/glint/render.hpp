@@ -960,7 +960,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     for (std::uint32_t k = 0; k < 3; ++k) {
                         corner[k].normal = mesh.corner_normal(t, k);
                         const Vec3<q16_16>& p = mesh.corner_position(t, k);
-                        auto from_eye = [](q16_16 c, q16_16 e) { return q16_16::from_raw(detail::saturate<std::int32_t>(std::int64_t{c.raw} - e.raw)); };
+                        auto from_eye = [](q16_16 c, q16_16 e) { return q16_16::from_raw(detail::sub_saturated(c.raw, e.raw)); };
                         corner[k].position = {from_eye(p.x, pose.eye.x), from_eye(p.y, pose.eye.y), from_eye(p.z, pose.eye.z)};
                     }
                 } else {

@@ -26,7 +26,7 @@ namespace glint {
 constexpr std::size_t unit_flags_bytes(std::uint32_t triangles) { return (std::size_t{triangles} + 3) / 4; }
 
 // The two bits of triangle t.
-constexpr unsigned unit_flag(const std::uint8_t* flags, std::uint32_t t) { return (flags[t >> 2] >> (2 * (t & 3u))) & 3u; }
+constexpr unsigned unit_flag(const std::uint8_t* flags, std::uint32_t t) { return (static_cast<unsigned>(flags[t >> 2]) >> (2 * (t & 3u))) & 3u; }
 
 // The flags of mesh's triangles into out[0 .. unit_flags_bytes(mesh.triangle_count)). The mesh has normals.
 constexpr void unit_flags(const MeshView& mesh, std::uint8_t* out) {

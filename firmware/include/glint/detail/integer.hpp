@@ -109,6 +109,14 @@ constexpr wide_t<R> mul_rep(R a, R b) {
     else return static_cast<wide_t<R>>(static_cast<wide_t<R>>(a) * b);
 }
 
+// a - b, saturated where the difference leaves 32 bits (it then has a's sign): as saturate() of the 64-bit
+// difference, from one subtraction and its overflow flag (on Cortex-M3 fewer instructions).
+constexpr std::int32_t sub_saturated(std::int32_t a, std::int32_t b) {
+    std::int32_t d = 0;
+    if (__builtin_sub_overflow(a, b, &d)) return a < 0 ? std::numeric_limits<std::int32_t>::min() : std::numeric_limits<std::int32_t>::max();
+    return d;
+}
+
 // Clamps a wide value into the range of T (saturation instead of wrap-around).
 template <typename T, typename W>
 constexpr T saturate(W v) {
