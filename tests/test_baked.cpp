@@ -80,9 +80,9 @@ TEST(Baked, RampSceneMatchesTheRunTimeRender) {
     for (int frame = 0; frame < baked_edges_ramp::frame_count; ++frame)
         EXPECT_EQ(baked_frame<baked_edges_ramp>(frame), runtime_frame<Rgb565>(scene, frame)) << "frame " << frame;
     static_assert(baked_edges_ramp::features.gouraud_ramp && baked_edges_ramp::object_count == 3);
-    constexpr auto all = std::make_index_sequence<3>{};
-    const std::uint8_t* const ramps[3] = {detail::baked_ramp_at<baked_edges_ramp>(0, all), detail::baked_ramp_at<baked_edges_ramp>(1, all),
-                                          detail::baked_ramp_at<baked_edges_ramp>(2, all)};
+    using Ramps = detail::BakedRampOf;
+    const std::uint8_t* const ramps[3] = {detail::baked_each<Ramps, baked_edges_ramp>(0), detail::baked_each<Ramps, baked_edges_ramp>(1),
+                                          detail::baked_each<Ramps, baked_edges_ramp>(2)};
     EXPECT_NE(ramps[0], nullptr);
     EXPECT_NE(ramps[1], ramps[0]);
     EXPECT_EQ(ramps[2], ramps[0]);  // shared

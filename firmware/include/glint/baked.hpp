@@ -65,19 +65,13 @@ constexpr std::size_t baked_ramp_owner() {
 }
 template <typename Scene, std::size_t I>
 inline constexpr ColourRamp<typename Scene::format> baked_ramp = colour_ramp<typename Scene::format>(Scene::objects[I].material, Scene::lights);
-template <typename Scene, std::size_t I>
-constexpr const std::uint8_t* baked_ramp_of() {
-    if constexpr (baked_has_ramp<Scene>(I)) {
-        return baked_ramp<Scene, baked_ramp_owner<Scene, I>()>.bytes;
-    } else {
-        return nullptr;
+struct BakedRampOf {
+    template <typename Scene, std::size_t I>
+    static constexpr const std::uint8_t* of() {
+        if constexpr (baked_has_ramp<Scene>(I)) return baked_ramp<Scene, baked_ramp_owner<Scene, I>()>.bytes;
+        else return nullptr;
     }
-}
-template <typename Scene, std::size_t... I>
-constexpr const std::uint8_t* baked_ramp_at(int i, std::index_sequence<I...>) {
-    constexpr const std::uint8_t* ramps[] = {baked_ramp_of<Scene, I>()...};
-    return ramps[i];
-}
+};
 
 // Phong's highlight floors (ramp.hpp) for the objects with a ramp, Phong shading and Phong's highlight:
 // one table per such object, next to its ramp.
@@ -90,19 +84,13 @@ constexpr bool baked_has_floors(std::size_t i) {
 template <typename Scene, std::size_t I>
 inline constexpr HighlightFloors<typename Scene::format> baked_floors =
     highlight_floors<typename Scene::format>(Scene::objects[I].material, Scene::lights, baked_ramp<Scene, baked_ramp_owner<Scene, I>()>);
-template <typename Scene, std::size_t I>
-constexpr const std::uint32_t* baked_floors_of() {
-    if constexpr (baked_has_floors<Scene>(I)) {
-        return baked_floors<Scene, I>.below;
-    } else {
-        return nullptr;
+struct BakedFloorsOf {
+    template <typename Scene, std::size_t I>
+    static constexpr const std::uint32_t* of() {
+        if constexpr (baked_has_floors<Scene>(I)) return baked_floors<Scene, I>.below;
+        else return nullptr;
     }
-}
-template <typename Scene, std::size_t... I>
-constexpr const std::uint32_t* baked_floors_at(int i, std::index_sequence<I...>) {
-    constexpr const std::uint32_t* floors[] = {baked_floors_of<Scene, I>()...};
-    return floors[i];
-}
+};
 
 // The unit flags (unit_flags.hpp) of the objects drawn with Phong under directional lights, made by the
 // compiler: two bits per triangle. (Told by the normals' count, not their address: a constant expression
@@ -115,18 +103,24 @@ constexpr bool baked_has_unit_flags(std::size_t i) {
 template <typename Scene, std::size_t I>
 inline constexpr UnitFlags<unit_flags_bytes(Scene::objects[I].mesh.triangle_count)> baked_unit_flags =
     make_unit_flags<unit_flags_bytes(Scene::objects[I].mesh.triangle_count)>(Scene::objects[I].mesh);
-template <typename Scene, std::size_t I>
-constexpr const std::uint8_t* baked_unit_flags_of() {
-    if constexpr (baked_has_unit_flags<Scene>(I)) {
-        return baked_unit_flags<Scene, I>.bytes;
-    } else {
-        return nullptr;
+struct BakedUnitFlagsOf {
+    template <typename Scene, std::size_t I>
+    static constexpr const std::uint8_t* of() {
+        if constexpr (baked_has_unit_flags<Scene>(I)) return baked_unit_flags<Scene, I>.bytes;
+        else return nullptr;
     }
+};
+
+// Object i's entry of what Of::of<Scene, I>() gives each object I (its data made by the compiler, or null):
+// one constant table, indexed at run time.
+template <typename Of, typename Scene, std::size_t... I>
+constexpr auto baked_each(int i, std::index_sequence<I...>) {
+    constexpr decltype(Of::template of<Scene, 0>()) each[] = {Of::template of<Scene, I>()...};
+    return each[i];
 }
-template <typename Scene, std::size_t... I>
-constexpr const std::uint8_t* baked_unit_flags_at(int i, std::index_sequence<I...>) {
-    constexpr const std::uint8_t* flags[] = {baked_unit_flags_of<Scene, I>()...};
-    return flags[i];
+template <typename Of, typename Scene>
+constexpr auto baked_each(int i) {
+    return baked_each<Of, Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
 }
 
 // Object i of a baked scene in pose f, as render() takes it.
@@ -143,11 +137,11 @@ constexpr RenderObject baked_object(int i, int f) {
     ro.shading = o.shading;
     ro.cull_backfaces = o.cull_backfaces;
     ro.perspective_correct = o.perspective_correct;
-    if constexpr (Scene::features.gouraud_ramp || Scene::features.phong_ramp) ro.ramp = baked_ramp_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
+    if constexpr (Scene::features.gouraud_ramp || Scene::features.phong_ramp) ro.ramp = baked_each<BakedRampOf, Scene>(i);
     if constexpr (Scene::features.phong_ramp && Scene::features.phong_specular)
-        ro.highlight_floors = baked_floors_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
+        ro.highlight_floors = baked_each<BakedFloorsOf, Scene>(i);
     if constexpr (Scene::features.phong && Scene::features.phong_directional)
-        ro.unit_flags = baked_unit_flags_at<Scene>(i, std::make_index_sequence<static_cast<std::size_t>(Scene::object_count)>{});
+        ro.unit_flags = baked_each<BakedUnitFlagsOf, Scene>(i);
     return ro;
 }
 }  // namespace detail

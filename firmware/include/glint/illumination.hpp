@@ -443,14 +443,18 @@ struct DirectionalPhong {
         st.nv2 = round_down(dot64(st.gn, st.gv), 31);
         st.lv1 = round_down(dot64(term[0].l, st.gv), 31);
     }
+    // v = -p (modulo 2^32, as the planes' values).
+    static constexpr void eye_vector(const std::int32_t (&p)[3], std::int32_t (&v)[3]) {
+        for (int k = 0; k < 3; ++k) v[k] = static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[k]));
+    }
     constexpr void start_run(Run& r, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3]) const {
         r.st = &st;
         r.nn[0] = static_cast<std::uint32_t>(round_down(dot64(n, n), 30));
         r.nn[1] = static_cast<std::uint32_t>(round_down(dot64(n, st.gn), 29));  // (2 n·gn, rounded at 2^30: the same bits)
         r.a = round_down(dot64(n, term[0].l), 30);
         if (!st.view) return;
-        const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
-                                   static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
+        std::int32_t v[3];
+        eye_vector(p, v);
         r.vv[0] = static_cast<std::uint32_t>(round_down(dot64(v, v), 30));
         r.vv[1] = static_cast<std::uint32_t>(round_down(dot64(v, st.gv), 29));  // (2 v·gv, as nn[1])
         r.nv[0] = round_down(dot64(n, v), 31);
@@ -460,8 +464,9 @@ struct DirectionalPhong {
     // Run starts from an anchor, in 32 bits: where a triangle has long runs (RunSteps::rows), a run starting dx
     // columns and dy rows from the anchor (a run started exactly by start_anchor()) takes its coefficients
     // from the anchor's polynomials in dx and dy (from_anchor()) instead of from its first pixel's vectors:
-    // a few 32-bit products instead of the planes' values and eight 64-bit dot products. Each coefficient of those polynomials (those of 1, dx and dy at the anchor, those of dx²,
-    // dx·dy and dy² the triangle's) is exact in 64 bits and rounded once, so a pixel (DX, DY) from the anchor
+    // a few 32-bit products instead of the planes' values and eight 64-bit dot products. Each coefficient of
+    // those polynomials (those of 1, dx and dy at the anchor, those of dx², dx·dy and dy² the triangle's) is
+    // exact in 64 bits and rounded once, so a pixel (DX, DY) from the anchor
     // is within 0.5·(1 + |DX| + |DY| + DX² + |DX·DY| + DY²) <= 0.5·(1 + m + m²) units of exact, m = |DX| + |DY|:
     // where every pixel of the run has m <= long_run - 1 (the walk's check), within a long run's bound
     // (above). (A run walked from pixel i of the anchor's row is that polynomial at DX = dx + i: the same bound.)
@@ -469,18 +474,15 @@ struct DirectionalPhong {
         bool set = false;
         // (Read only where set: left unformed until then.)
         int c, row;  // the anchor's pixel
-        // The polynomials' coefficients of 1, dy and dx at the anchor (those of dx as Run's second ones); a's
-        // and lv's linear.
-        std::uint32_t nn, nny, nnx, vv, vvy, vvx;
-        std::int32_t a, nv, nvy, nvx, lv;
+        Run at;      // the anchor's own run: the polynomials' coefficients of 1 and dx there
+        std::uint32_t nny, vvy;  // their coefficients of dy there (|n|², |v|², n·v; a's and lv's are the triangle's)
+        std::int32_t nvy;
     };
     // The triangle's coefficients along y (gny, gpy: the normal's and the position's steps per row), as
     // run_steps() forms those along x.
     constexpr void row_steps(RunSteps& st, const std::int32_t (&gny)[3], const std::int32_t (&gpy)[3]) const {
-        for (int k = 0; k < 3; ++k) {
-            st.gny[k] = gny[k];
-            st.gvy[k] = static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(gpy[k]));
-        }
+        for (int k = 0; k < 3; ++k) st.gny[k] = gny[k];
+        eye_vector(gpy, st.gvy);
         st.nn_yy = static_cast<std::uint32_t>(round_down(dot64(st.gny, st.gny), 30));
         st.nn_xy = static_cast<std::uint32_t>(round_down(dot64(st.gn, st.gny), 29));  // 2 gn·gny
         st.a_y = round_down(dot64(st.gny, term[0].l), 30);
@@ -492,26 +494,19 @@ struct DirectionalPhong {
         st.nv_xy = round_down(dot64(st.gn, st.gvy) + dot64(st.gny, st.gv), 31);
         st.lv_y = round_down(dot64(term[0].l, st.gvy), 31);
     }
-    // start_run() at pixel (c, row), the run's first pixel made the anchor.
+    // start_run() at pixel (c, row) into the anchor's run, r a copy of it.
     constexpr void start_anchor(Run& r, Anchor& an, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3], int c, int row) const {
-        start_run(r, st, n, p);
+        start_run(an.at, st, n, p);
+        r = an.at;
         an.set = true;
         an.c = c;
         an.row = row;
-        an.nn = r.nn[0];
-        an.nnx = r.nn[1];
         an.nny = static_cast<std::uint32_t>(round_down(dot64(n, st.gny), 29));
-        an.a = r.a;
         if (!st.view) return;
-        const std::int32_t v[3] = {static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[0])), static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[1])),
-                                   static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(p[2]))};
-        an.vv = r.vv[0];
-        an.vvx = r.vv[1];
+        std::int32_t v[3];
+        eye_vector(p, v);
         an.vvy = static_cast<std::uint32_t>(round_down(dot64(v, st.gvy), 29));
-        an.nv = r.nv[0];
-        an.nvx = r.nv[1];
         an.nvy = round_down(dot64(n, st.gvy) + dot64(st.gny, v), 31);
-        an.lv = r.lv;
     }
     // The coefficients of a run from the pixel dx columns right of the anchor and dy rows below it (modulo 2^32).
     template <bool View>
@@ -519,17 +514,18 @@ struct DirectionalPhong {
         const auto u = static_cast<std::uint32_t>(dx), y = static_cast<std::uint32_t>(dy);
         auto w = [](std::int32_t x) { return static_cast<std::uint32_t>(x); };
         r.st = &st;
-        const std::uint32_t nnx = an.nnx + y * st.nn_xy;  // the coefficient of dx on the row
-        r.nn[0] = an.nn + y * (an.nny + y * st.nn_yy) + u * (nnx + u * st.nn2);
+        const Run& a = an.at;
+        const std::uint32_t nnx = a.nn[1] + y * st.nn_xy;  // the coefficient of dx on the row
+        r.nn[0] = a.nn[0] + y * (an.nny + y * st.nn_yy) + u * (nnx + u * st.nn2);
         r.nn[1] = nnx + 2 * u * st.nn2;
-        r.a = static_cast<std::int32_t>(w(an.a) + u * w(st.a1) + y * w(st.a_y));
+        r.a = static_cast<std::int32_t>(w(a.a) + u * w(st.a1) + y * w(st.a_y));
         if constexpr (View) {
-            const std::uint32_t vvx = an.vvx + y * st.vv_xy, nvx = w(an.nvx) + y * w(st.nv_xy);
-            r.vv[0] = an.vv + y * (an.vvy + y * st.vv_yy) + u * (vvx + u * st.vv2);
+            const std::uint32_t vvx = a.vv[1] + y * st.vv_xy, nvx = w(a.nv[1]) + y * w(st.nv_xy);
+            r.vv[0] = a.vv[0] + y * (an.vvy + y * st.vv_yy) + u * (vvx + u * st.vv2);
             r.vv[1] = vvx + 2 * u * st.vv2;
-            r.nv[0] = static_cast<std::int32_t>(w(an.nv) + y * (w(an.nvy) + y * w(st.nv_yy)) + u * (nvx + u * w(st.nv2)));
+            r.nv[0] = static_cast<std::int32_t>(w(a.nv[0]) + y * (w(an.nvy) + y * w(st.nv_yy)) + u * (nvx + u * w(st.nv2)));
             r.nv[1] = static_cast<std::int32_t>(nvx + 2 * u * w(st.nv2));
-            r.lv = static_cast<std::int32_t>(w(an.lv) + u * w(st.lv1) + y * w(st.lv_y));
+            r.lv = static_cast<std::int32_t>(w(a.lv) + u * w(st.lv1) + y * w(st.lv_y));
         }
     }
     // s · 2^-t in [2^30, 2^32) for s in [1, 2^64), t even (negative: shifted up), truncated: rsqrt31's argument.

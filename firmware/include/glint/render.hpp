@@ -584,15 +584,18 @@ struct PhongSpans {
     // start_run() with the run made the anchor (once or so per chunk: a call of its own).
     [[gnu::noinline]] constexpr void start_anchor(typename Model::Run& run, typename Model::Anchor& an, int c, int row) const {
         std::int32_t n[3], q[3] = {};
-        planes.template near<0>(c, row, n);
-        if (steps->view) planes.template near<3>(c, row, q);
+        run_vectors(c, row, n, q);
         model.start_anchor(run, an, *steps, n, q, c, row);
     }
     [[gnu::always_inline]] constexpr void start_run_here(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
-        planes.template near<0>(c, row, n);
-        if (steps->view) planes.template near<3>(c, row, q);  // (the position only for the view's polynomials)
+        run_vectors(c, row, n, q);
         model.start_run(run, *steps, n, q);
+    }
+    // A run's first pixel's normal and position (the position only for the view's polynomials; else left).
+    [[gnu::always_inline]] constexpr void run_vectors(int c, int row, std::int32_t (&n)[3], std::int32_t (&q)[3]) const {
+        planes.template near<0>(c, row, n);
+        if (steps->view) planes.template near<3>(c, row, q);
     }
     // Pixel i of the run from column c by the model (DirectionalPhong::at, or operator() where the run's units
     // are too coarse for it, from the planes' 32-bit values: a run's planes may have no exact ones).
@@ -1038,8 +1041,8 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                             // (The mesh's flags where the corners are the source triangle's, as the mesh holds them.)
                             if (identity && pose.rigid && obj.unit_flags != nullptr) {
                                 const unsigned f = unit_flag(obj.unit_flags, t);
-                                near_unit = (f & 1u) != 0;
-                                series = (f & 2u) != 0;
+                                near_unit = (f & unit_near) != 0;
+                                series = (f & unit_series) != 0;
                             } else {
                                 near_unit = model.near_unit(n, series);
                             }

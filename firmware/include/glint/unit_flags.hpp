@@ -23,6 +23,8 @@
 
 namespace glint {
 
+inline constexpr unsigned unit_near = 1u, unit_series = 2u;  // a triangle's two bits
+
 constexpr std::size_t unit_flags_bytes(std::uint32_t triangles) { return (std::size_t{triangles} + 3) / 4; }
 
 // The two bits of triangle t.
@@ -41,7 +43,7 @@ constexpr void unit_flags(const MeshView& mesh, std::uint8_t* out) {
         }
         bool series = false;
         const bool near = detail::DirectionalPhong<1>::near_unit(n, series);
-        out[t >> 2] = static_cast<std::uint8_t>(out[t >> 2] | ((near ? 1u : 0u) | (series ? 2u : 0u)) << (2 * (t & 3u)));
+        out[t >> 2] = static_cast<std::uint8_t>(out[t >> 2] | ((near ? unit_near : 0u) | (series ? unit_series : 0u)) << (2 * (t & 3u)));
     }
 }
 
