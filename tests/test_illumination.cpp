@@ -786,11 +786,12 @@ TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
     std::printf("highlight_free: passed %d / %d / %d of %d / %d / %d triangles for n = 1 / 32 / 1000 (%d samples); %d rejected "
                 "with a highlight seen; closest passed R·V - r0 = %.4f\n",
                 passed[0], passed[1], passed[2], tried[0], tried[1], tried[2], samples, rejected_with_highlight, closest);
-    // Not vacuous: it passes a share of these triangles (the wider half of the spreads are past its ρ <= 1/4),
-    // some within 0.02 of the window, and it rejects the ones with a highlight.
-    EXPECT_GT(passed[1], tried[1] / 5);
-    EXPECT_GT(passed[2], tried[2] / 3);
-    EXPECT_GT(closest, -0.02);
+    // Not vacuous: it passes most of these triangles that show no highlight (the Bernstein bound is nearly
+    // exact: some pass within its margin of 3·2^-10 of the window, 0.0029), none under n = 1 (whose window
+    // reaches R·V = 2^-15: the bound then has no margin to give), and it rejects the ones with a highlight.
+    EXPECT_GT(passed[1], tried[1] * 2 / 5);
+    EXPECT_GT(passed[2], tried[2] * 4 / 5);
+    EXPECT_GT(closest, -0.004);
     EXPECT_GT(rejected_with_highlight, 10000);
 }
 

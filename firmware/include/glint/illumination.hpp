@@ -365,68 +365,92 @@ struct DirectionalPhong {
         return static_cast<std::int32_t>(static_cast<std::uint32_t>((x + (std::uint64_t{1} << (s - 1))) >> s));
     }
     // Whether no pixel of a triangle can show a highlight, from its corners' normals n[k] (q2_30 raw, any
-    // length) and positions p[k] (raw, any common scale): true only if R·V stays below the power table's
-    // window (r0, less 2^-10 for the pixels' own roundings) wherever the normal and the eye vector are
-    // convex combinations of the corners' (every pixel of the triangle, as the planes interpolate them). A
-    // pixel's colour is then Ia·ka + Ip·kd·(N·L), as this model without its specular term gives it.
-    // Why it holds: turning the normal by an angle d turns R by at most 2d (a reflection's axis turned by d is
-    // a rotation by 2d), and turning V by d turns it by d; |cos a - cos b| <= |a - b|. So R·V <= R·V(axes) +
-    // 2 dn + dv, where the axes are the corners' sums and dn, dv the half-angles of cones about them that hold
-    // the corners (then every convex combination: a cone is convex). sin d <= |x - a| / |a| for a corner x
-    // (the distance from a to x's line), and asin s <= 1.0107 s for s <= 1/4. The two angles are combined
-    // without roots: (2 dn + dv)² <= (4/3)(2 dn)² + 4 dv². Cost on Cortex-M3: two inverse roots and some
-    // twenty 64-bit products per triangle (tests/test_illumination.cpp checks the claim against the model).
+    // length below 2) and positions p[k] (raw, any common scale): true only if R·V stays below the power
+    // table's window (r0, less 2^-10 for the pixels' own roundings) wherever the normal and the eye vector are
+    // convex combinations of the corners' (every pixel of the triangle, as the planes interpolate them), with
+    // the same weights w. A pixel's colour is then Ia·ka + Ip·kd·(N·L), as this model without its specular term
+    // gives it.
+    // Why it holds: with n = Σ w_k n_k and v = Σ w_k v_k (v = -p), R·V = (2 (n·L)(n·v) - |n|² (L·v)) / (|n|² |v|),
+    // and |v| >= v·c / |c| for the corners' sum c, so R·V >= t somewhere (t > 0) makes
+    //   h(w) = 2 (n·L)(n·v) - |n|² (L·v + t v·c / |c|)
+    // non-negative there. h is a cubic form in w: h = Σ_ijk w_i w_j w_k (2 a_i b_jk - c_ij f_k) with a_i = n_i·L,
+    // b_jk = n_j·v_k, c_ij = n_i·n_j, f_k = L·v_k + t v_k·c / |c|; on the triangle (w >= 0, Σ w = 1) it is a
+    // weighted mean of its ten Bernstein coefficients, the means of those terms over the permutations of each
+    // multiset {i, j, k}. All ten negative: h < 0 everywhere, no highlight. (On the standard scene's sphere
+    // that is nearly the exact set: tests/test_illumination.cpp checks the claim against the model; the
+    // normal-and-view cones this replaced left a third more pixels to the highlight test.)
+    // In integers: the normals and L read at 2^-16 (about 14 bits), the eye vectors shifted to below 2^13 per
+    // component; every dot product is then exact in 32 bits and every coefficient in 64. Reading the
+    // corners so turns the pixels' directions by at most sqrt(3) / 2^12.5 (n, whose combinations are at least
+    // 2^12.5 long by the least pairwise product), sqrt(3) / 2^12 (v, likewise by v·c) and sqrt(3) / 2^14 (L);
+    // R·V moves by at most twice the first plus the others (a normal turned by d turns R by 2d): 2^-9.8. f is
+    // rounded down (h up: |n|² >= 0), |c| rounded up; t = r0 - 3·2^-10 covers these, the pixels' 2^-10 and
+    // L's length (2^14 less at most sqrt(3)). Cost on Cortex-M3: one inverse root, 25 dot products and 39
+    // 64-bit products per triangle.
     [[gnu::noinline]] constexpr bool highlight_free(const std::int32_t (&n)[3][3], const std::int32_t (&p)[3][3]) const {
         if (shininess == nullptr) return true;
         if (count != 1) return false;
-        const std::int64_t r0 = ((std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift)) >> 4;  // 26 fraction bits
-        // The axis (the corners' sum, negated for positions: v = -p) and the largest |3 x_k - axis|², from
-        // the corners shifted right until they are below 2^27 (32-bit sums; the shift's rounding is below
-        // 2^-24 of the axis, inside the margin). ρ = |3 x_k - axis| / |axis| is the sine bound above.
-        struct Cone {
-            std::int32_t axis[3];
-            std::uint64_t axis2 = 0, spread2 = 0;
-        };
-        auto cone = [](const std::int32_t (&x)[3][3], bool negate, Cone& c) {
-            std::uint32_t m = 0;
-            for (int k = 0; k < 3; ++k)
-                for (int j = 0; j < 3; ++j) m |= static_cast<std::uint32_t>(x[k][j] < 0 ? ~x[k][j] : x[k][j]);
-            const int sh = bit_length(m) > 27 ? bit_length(m) - 27 : 0;
-            std::int32_t y[3][3], s[3];
-            for (int j = 0; j < 3; ++j) {
-                for (int k = 0; k < 3; ++k) y[k][j] = x[k][j] >> sh;
-                s[j] = y[0][j] + y[1][j] + y[2][j];
-                c.axis[j] = negate ? -s[j] : s[j];
-            }
-            c.axis2 = dot64(c.axis, c.axis);
+        const std::int64_t t = (((std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift)) >> 4) - (3 << 16);  // 26 fraction bits
+        if (t <= 0) return false;  // (a window reaching R·V <= 3·2^-10, n below about 1.8: the bound takes t > 0)
+        std::int32_t m[3][3], v[3][3], l[3];
+        std::uint32_t big = 0;
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j) big |= static_cast<std::uint32_t>(p[k][j] < 0 ? ~p[k][j] : p[k][j]);
+        const int sh = bit_length(big) - 13;  // v below 2^13 per component (at most 2^13 for p = -2^31)
+        for (int j = 0; j < 3; ++j) {
+            l[j] = term[0].l[j] >> 16;
             for (int k = 0; k < 3; ++k) {
-                const std::int32_t d[3] = {3 * y[k][0] - s[0], 3 * y[k][1] - s[1], 3 * y[k][2] - s[2]};
-                const std::uint64_t dk = dot64(d, d);
-                c.spread2 = dk > c.spread2 ? dk : c.spread2;
+                m[k][j] = n[k][j] >> 16;
+                v[k][j] = -(sh >= 0 ? p[k][j] >> sh : static_cast<std::int32_t>(static_cast<std::uint32_t>(p[k][j]) << -sh));
             }
-            // ρ <= 1/4 (asin's bound), and an axis away from zero (the eye is not at the triangle).
-            return c.axis2 >= (std::uint64_t{1} << 20) && c.spread2 <= c.axis2 >> 4;
-        };
-        Cone cn, cv;
-        if (!cone(n, false, cn) || !cone(p, true, cv)) return false;
-        std::int32_t a[3] = {cn.axis[0], cn.axis[1], cn.axis[2]}, c[3] = {cv.axis[0], cv.axis[1], cv.axis[2]};
-        const std::uint32_t ra = rsqrt31(scale(a, cn.axis2)) >> 1, rc = rsqrt31(scale(c, cv.axis2)) >> 1;  // 2^60 / |a| (a scaled), likewise
-        // The unit axes' cosines: a·L and c·L with 26 fraction bits, a·c with 24.
-        const std::int32_t al = hi(dot_hi(a, term[0].l), static_cast<std::int32_t>(ra));
-        const std::int32_t lc = hi(dot_hi(term[0].l, c), static_cast<std::int32_t>(rc));
-        const std::int32_t ac = hi(hi(dot_hi(a, c), static_cast<std::int32_t>(ra)), static_cast<std::int32_t>(rc));
-        const std::int64_t rv = ((std::int64_t{al} * ac) >> 23) - lc;  // R·V at the axes, 26 fraction bits
-        const std::int64_t budget = r0 - rv - (std::int64_t{1} << 16);
-        if (budget <= 0) return false;
-        // ρ² with 26 fraction bits, rounded up: the spread scaled as scale() scaled the axis (by 2^e, e >= 1
-        // as the axis is below 2^29), times (2^60 / |a|)² through two high words (2^-24 units).
-        auto rho2 = [](std::uint64_t spread2, std::uint64_t axis2, std::uint32_t r) {
-            const int e = (62 - bit_length(axis2)) >> 1;  // as scale()
-            const std::uint32_t s_hi = static_cast<std::uint32_t>((spread2 << (2 * e)) >> 32) + 1;
-            return (std::uint64_t{hi(hi(s_hi, r), r)} + 2) << 2;
-        };
-        const std::uint64_t lhs = (44 * rho2(cn.spread2, cn.axis2, ra) + 33 * rho2(cv.spread2, cv.axis2, rc)) / 8;
-        return lhs < ((static_cast<std::uint64_t>(budget) * static_cast<std::uint64_t>(budget)) >> 26);
+        }
+        auto dot = [](const std::int32_t (&x)[3], const std::int32_t (&y)[3]) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+        const std::int32_t c[3] = {v[0][0] + v[1][0] + v[2][0], v[0][1] + v[1][1] + v[2][1], v[0][2] + v[1][2] + v[2][2]};
+        const auto cc = static_cast<std::uint32_t>(dot(c, c));  // below 2^30.8
+        if (cc < (1u << 27)) return false;                     // (the eye near the triangle's plane of views)
+        std::int32_t g[3];
+        for (int k = 0; k < 3; ++k) {
+            g[k] = dot(v[k], c);
+            // v·c / |c| >= 2^12 at each corner, so at every combination: |v| at least that.
+            if (g[k] <= 0 || static_cast<std::uint64_t>(mul_wide(g[k], g[k])) < (std::uint64_t{cc} << 24)) return false;
+        }
+        const std::int32_t c00 = dot(m[0], m[0]), c11 = dot(m[1], m[1]), c22 = dot(m[2], m[2]), c01 = dot(m[0], m[1]), c02 = dot(m[0], m[2]),
+                           c12 = dot(m[1], m[2]);
+        if (min3(c00, c11, c22) < (1 << 25) || min3(c01, c02, c12) < (1 << 25)) return false;  // |n| >= 2^12.5 everywhere
+        // t |L| / |c| with 30 fraction bits, rounded down: rsqrt31 (from below) of |c|² shifted by 4^e into [2^30, 2^32)
+        // is 2^46 / (|c| 2^e).
+        const int e = (32 - bit_length(cc)) >> 1;
+        const std::uint32_t rc = rsqrt31(cc << (2 * e));
+        const auto q = static_cast<std::uint32_t>((static_cast<std::uint64_t>(t) * rc) >> (28 - e));  // (|L| as 2^14: below 2^30.5)
+        std::int32_t a2[3], f[3], b[3][3];
+        for (int k = 0; k < 3; ++k) {
+            a2[k] = 2 * dot(m[k], l);
+            f[k] = dot(l, v[k]) + static_cast<std::int32_t>((std::uint64_t{static_cast<std::uint32_t>(g[k])} * q) >> 30);
+            for (int j = 0; j < 3; ++j) b[j][k] = dot(m[j], v[k]);
+        }
+        const std::int32_t s01 = b[0][1] + b[1][0], s02 = b[0][2] + b[2][0], s12 = b[1][2] + b[2][1];
+        const std::int32_t cjk[3][3] = {{c00, c01, c02}, {c01, c11, c12}, {c02, c12, c22}};
+        auto mac = [](std::int64_t x, std::int32_t u, std::int32_t w) { return x + mul_wide(u, w); };
+        // The corners' coefficients first (they fail first near a highlight), then those of {i, i, j}, then {0, 1, 2}.
+        for (int i = 0; i < 3; ++i)
+            if (mac(mul_wide(a2[i], b[i][i]), -cjk[i][i], f[i]) >= 0) return false;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+                if (i == j) continue;
+                const std::int32_t sij = b[i][j] + b[j][i];
+                std::int64_t x = mul_wide(a2[i], sij);
+                x = mac(x, a2[j], b[i][i]);
+                x = mac(x, -cjk[i][i], f[j]);
+                x = mac(x, -2 * cjk[i][j], f[i]);
+                if (x >= 0) return false;
+            }
+        std::int64_t x = mul_wide(a2[0], s12);
+        x = mac(x, a2[1], s02);
+        x = mac(x, a2[2], s01);
+        x = mac(x, -2 * c01, f[2]);
+        x = mac(x, -2 * c02, f[1]);
+        x = mac(x, -2 * c12, f[0]);
+        return x < 0;
     }
     // A triangle's steps gn (normal) and gp (position, v = -p) per pixel; without the view's (|v|², n·v, L·v)
     // where no highlight can show in it (highlight_free): its runs then have N·L only.
