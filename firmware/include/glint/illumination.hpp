@@ -159,6 +159,8 @@ struct DirectionalPhong {
     std::uint32_t below = 0;
     // r0 less 2^-10 (26 fraction bits): a run's pixel whose R·V is surely below it (run_skip) shows no highlight.
     std::uint32_t r0_margin = 0;
+    // highlight_free()'s threshold: r0 less 3·2^-10 (26 fraction bits); 0: none (a window reaching that far).
+    std::uint32_t free_t = 0;
     // The table's window (1 - r0) at least 3/16 wide (n up to about 50, or no highlight): long runs
     // (RunSteps::length) keep the highlight's rounding, which grows as n·i², within the short runs' at n = 1000.
     bool long_highlight = true;
@@ -181,6 +183,7 @@ struct DirectionalPhong {
                 const auto r0 = static_cast<std::uint64_t>(zero_from >> 4);
                 below = static_cast<std::uint32_t>((r0 * r0 - ((r0 * r0) >> 12)) >> 28);
                 r0_margin = r0 > (1u << 16) ? static_cast<std::uint32_t>(r0 - (1u << 16)) : 0;
+                free_t = r0 > (3u << 16) ? static_cast<std::uint32_t>(r0 - (3u << 16)) : 0;
             }
         }
         for (int i = 0; i < count; ++i) {
@@ -390,8 +393,8 @@ struct DirectionalPhong {
     [[gnu::noinline]] constexpr bool highlight_free(const std::int32_t (&n)[3][3], const std::int32_t (&p)[3][3]) const {
         if (shininess == nullptr) return true;
         if (count != 1) return false;
-        const std::int64_t t = (((std::int64_t{1} << 30) - (std::int64_t{shininess->tk_end} << shininess->shift)) >> 4) - (3 << 16);  // 26 fraction bits
-        if (t <= 0) return false;  // (a window reaching R·V <= 3·2^-10, n below about 1.8: the bound takes t > 0)
+        const std::uint32_t t = free_t;
+        if (t == 0) return false;  // (a window reaching R·V <= 3·2^-10, n below about 1.8: the bound takes t > 0)
         std::int32_t m[3][3], v[3][3], l[3];
         std::uint32_t big = 0;
         for (int k = 0; k < 3; ++k)
@@ -421,7 +424,7 @@ struct DirectionalPhong {
         // is 2^46 / (|c| 2^e).
         const int e = (32 - bit_length(cc)) >> 1;
         const std::uint32_t rc = rsqrt31(cc << (2 * e));
-        const auto q = static_cast<std::uint32_t>((static_cast<std::uint64_t>(t) * rc) >> (28 - e));  // (|L| as 2^14: below 2^30.5)
+        const auto q = static_cast<std::uint32_t>((std::uint64_t{t} * rc) >> (28 - e));  // (|L| as 2^14: below 2^30.5)
         std::int32_t a2[3], f[3], b[3][3];
         for (int k = 0; k < 3; ++k) {
             a2[k] = 2 * dot(m[k], l);

@@ -466,9 +466,9 @@ struct PhongSpans {
         // Unit: |n|² kept as e = 2^30 - |n|² (the series' variable: one subtraction fewer per pixel), stepped
         // by the negated differences.
         const std::uint32_t ddn = Unit ? 0u - 2 * st.nn2 : 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
-        for (int c = c0; c < c1;) {
-            const int most = static_cast<int>(st.length);
-            const int len = c1 - c > most ? most : c1 - c;
+        const int most = static_cast<int>(st.length);
+        // One run from column c, len pixels (at most `most`).
+        auto run_at = [&](const int c, const int len) __attribute__((always_inline)) {
             typename Model::Run run;
             if constexpr (Rows) {
                 // Every pixel of the run within m = |dx| + dy <= reach of the anchor (dy >= 0: the rows go down).
@@ -538,6 +538,14 @@ struct PhongSpans {
                 }();
                 ne += dn, dn += ddn, a += da;
             }
+        };
+        // (A chunk's row is mostly one run: walked apart, its pointers and depth are not carried past it.)
+        if constexpr (Rows) {
+            if (c1 - c0 <= most) return run_at(c0, c1 - c0);
+        }
+        for (int c = c0; c < c1;) {
+            const int len = c1 - c > most ? most : c1 - c;
+            run_at(c, len);
             c += len;
         }
     }
