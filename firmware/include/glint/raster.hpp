@@ -344,12 +344,15 @@ struct AttributePlanes {
         const auto half = static_cast<std::int64_t>(std::uint64_t{1} << (u - 1));
         auto form = [&](auto read) __attribute__((always_inline)) {
             for (std::size_t a = 0; a < n; ++a) {
-                const bool on = a < count;
-                const std::int32_t d1 = on ? r[a][1] - r[a][0] : 0, d2 = on ? r[a][2] - r[a][0] : 0;
+                if (a >= count) {  // (not formed: zero, without the products)
+                    step[a] = step_y[a] = at_o[a] = 0;
+                    continue;
+                }
+                const std::int32_t d1 = r[a][1] - r[a][0], d2 = r[a][2] - r[a][0];
                 auto at = [&](int i) { return mul_wide(d1, q[i][0]) + mul_wide(d2, q[i][1]) + half; };
                 step[a] = read(at(0));
                 step_y[a] = read(at(1));
-                at_o[a] = on ? static_cast<std::int32_t>(static_cast<std::uint32_t>(r[a][0]) + static_cast<std::uint32_t>(read(at(2)))) : 0;
+                at_o[a] = static_cast<std::int32_t>(static_cast<std::uint32_t>(r[a][0]) + static_cast<std::uint32_t>(read(at(2))));
             }
         };
         if (u >= 32) {
