@@ -432,12 +432,12 @@ struct PhongSpans {
         std::uint32_t za = at[0] - col * dz;  // the depth at column 0 of the row (modulo 2^32, as the spans' starts)
         typename Model::Anchor an;  // (the chunk's runs from one anchor where they can: DirectionalPhong::Anchor)
         for (int i = 0; i < n; ++i, za += dy[0], z += z_stride) {
-            if constexpr (!Spec && Unit && coarse_root && !mul_wide_by_halves) {
-                // Rows of one run each from the anchor, by a walk of their own (free_rows) until one is not.
+            if constexpr (Unit && coarse_root && !mul_wide_by_halves) {
+                // Rows of one run each from the anchor, by a walk of their own (unit_rows) until one is not.
                 // (Not on ARMv6-M, where the pixel's emulated product then crowds its eight registers: M0+
                 // bench_phong +4 %.)
                 if (an.set) {
-                    const int j = free_rows<Lit, Close>(row, i, n, spans, za, dz, dy[0], z, z_stride, an);
+                    const int j = unit_rows<Spec, Lit, Close>(row, i, n, spans, za, dz, dy[0], z, z_stride, an);
                     za += static_cast<std::uint32_t>(j - i) * dy[0];
                     z += (j - i) * z_stride;
                     i = j;
@@ -449,44 +449,70 @@ struct PhongSpans {
             runs<true, Spec, true, Unit, Lit, Close, true>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1, &an);
         }
     }
-    // rows_of()'s walk of a highlight-free unit triangle's rows i.. from the anchor an (set), each row's span one run
-    // within its reach (as runs() checks it): returns the first row it does not draw (n: all).
-    template <bool Lit, bool Close>
-    [[gnu::noinline]] int free_rows(int row, int i, int n, const std::int32_t (*spans)[2], std::uint32_t za, const std::uint32_t dz, const std::uint32_t dzy,
+    // rows_of()'s walk of a unit triangle's rows first.. from the anchor an (set), each row's span one run within its
+    // reach (as runs() checks it): returns the first row it does not draw (n: all). The pixels as runs() walks
+    // them (Spec: with the highlight's tests), but where every |v|² is far above the least (long runs: growth()'s
+    // far), so that no pixel needs the per-pixel model.
+    template <bool Spec, bool Lit, bool Close>
+    [[gnu::noinline]] int unit_rows(int row, const int first, int n, const std::int32_t (*spans)[2], std::uint32_t za, const std::uint32_t dz, const std::uint32_t dzy,
                                     std::uint16_t* z, const int z_stride, const typename Model::Anchor& an) const {
         const typename Model::RunSteps& st = *steps;
-        if (!st.rows) return i;
+        if (!st.rows) return first;
         constexpr int reach = static_cast<int>(Model::long_run) - 1;
         const std::uint32_t ddn = 0u - 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
         const std::uint8_t* const entries = ramp;
-        std::uint8_t* line = frame.at(0, row + i - band);
+        std::uint8_t* line = frame.at(0, row + first - band);
         const int stride = frame.stride;
-        for (; i < n; ++i, za += dzy, z += z_stride, line += stride) {
-            const int c0 = spans[i][0], c1 = spans[i][1];
+        for (int r = first; r < n; ++r, za += dzy, z += z_stride, line += stride) {
+            const int c0 = spans[r][0], c1 = spans[r][1];
             if (c0 >= c1) continue;
-            const int len = c1 - c0, dx = c0 - an.c, dy = row + i - an.row;
-            if (dy - dx > reach || dy + dx + len - 1 > reach) return i;
+            const int len = c1 - c0, dx = c0 - an.c, dy = row + r - an.row;
+            if (dy - dx > reach || dy + dx + len - 1 > reach) return r;
             typename Model::Run run;
-            Model::template from_anchor<false>(run, an, st, dx, dy);
+            Model::template from_anchor<Spec>(run, an, st, dx, dy);
             std::uint32_t ne = (1u << 30) - run.nn[0], dn = 0u - (run.nn[1] + st.nn2), a = static_cast<std::uint32_t>(run.a);
             std::uint32_t zacc = za + static_cast<std::uint32_t>(c0) * dz;
             std::uint16_t* zp = z + c0;
             // (A pixel as wide as its depth: one pointer walks both, the pixel at a fixed offset from it.)
             constexpr bool paired = Format::bytes == sizeof(std::uint16_t);
             const std::ptrdiff_t off = (line + c0 * Format::bytes) - reinterpret_cast<std::uint8_t*>(zp);
-            std::uint8_t* p = line + c0 * Format::bytes;
-            for (auto left = static_cast<std::uint32_t>(len); left != 0; --left) {
-                const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
-                zacc += dz;
-                if (z16 < *zp) {
+            std::uint8_t* q = line + c0 * Format::bytes;
+            [[maybe_unused]] std::uint32_t next = 0;  // Spec: the run's next pixel to be tested (run_skip)
+            const auto count = static_cast<std::uint32_t>(len);
+            for (std::uint32_t left = count; left != 0; --left) {
+                [&]() __attribute__((always_inline)) {
+                    std::uint8_t* const p = paired ? reinterpret_cast<std::uint8_t*>(zp) + off : q;
+                    const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
+                    zacc += dz;
+                    if (z16 >= *zp) return;
                     *zp = z16;
+                    const std::uint32_t nn = (1u << 30) - ne;
                     int h = 0;
                     std::uint32_t rn = 0;
-                    const std::uint32_t ndl = Model::template run_ndl29<true, Lit, Close>((1u << 30) - ne, static_cast<std::int32_t>(a), h, rn);
-                    copy_entry<Format>(paired ? reinterpret_cast<std::uint8_t*>(zp) + off : p, entries, entry29(ndl));
-                }
+                    std::uint32_t ndl = Model::template run_ndl29<true, Lit, Close>(nn, static_cast<std::int32_t>(a), h, rn);
+                    if constexpr (Spec) {
+                        const std::uint32_t i = count - left;
+                        if ((Lit || static_cast<std::int32_t>(a) > 0) && i >= next) {
+                            ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // as runs()
+                            const std::uint32_t bound = floors[entry(ndl) & floor_mask];
+                            const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);  // (far: no least to test)
+                            const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.nv[0]) +
+                                                                      i * (static_cast<std::uint32_t>(run.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
+                            const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
+                            std::int32_t sv = 0;
+                            next = i + 1;
+                            if (Model::may_show(bound, ndl, h, rn, nv, vv, lv, sv)) {
+                                if (highlight(p, ndl, sv, vv)) return;
+                            } else if (bound == model.below || !Model::may_show_from(model.below, sv, vv)) {
+                                next += skip(sv, vv);
+                            }
+                            ndl <<= 2;
+                        }
+                    }
+                    copy_entry<Format>(p, entries, entry29(ndl));
+                }();
                 ++zp;
-                if constexpr (!paired) p += Format::bytes;
+                if constexpr (!paired) q += Format::bytes;
                 ne += dn, dn += ddn, a += da;
             }
         }
