@@ -425,34 +425,38 @@ struct DirectionalPhong {
         const int e = (32 - bit_length(cc)) >> 1;
         const std::uint32_t rc = rsqrt31(cc << (2 * e));
         const auto q = static_cast<std::uint32_t>((std::uint64_t{t} * rc) >> (28 - e));  // (|L| as 2^14: below 2^30.5)
-        std::int32_t a2[3], f[3], b[3][3];
+        // Per corner: 2 a_k, f_k, b_kk and -c_kk; per pair {j, k}: b_jk + b_kj and -2 c_jk (the terms they take).
+        std::int32_t a2[3], f[3], bd[3], cd[3], sp[3], cp[3];
         for (int k = 0; k < 3; ++k) {
             a2[k] = 2 * dot(m[k], l);
             f[k] = dot(l, v[k]) + static_cast<std::int32_t>((std::uint64_t{static_cast<std::uint32_t>(g[k])} * q) >> 30);
-            for (int j = 0; j < 3; ++j) b[j][k] = dot(m[j], v[k]);
+            bd[k] = dot(m[k], v[k]);
         }
-        const std::int32_t s01 = b[0][1] + b[1][0], s02 = b[0][2] + b[2][0], s12 = b[1][2] + b[2][1];
-        const std::int32_t cjk[3][3] = {{c00, c01, c02}, {c01, c11, c12}, {c02, c12, c22}};
+        cd[0] = -c00, cd[1] = -c11, cd[2] = -c22;
+        cp[0] = -2 * c12, cp[1] = -2 * c02, cp[2] = -2 * c01;  // (pair k: the corners other than k)
+        sp[0] = dot(m[1], v[2]) + dot(m[2], v[1]);
+        sp[1] = dot(m[0], v[2]) + dot(m[2], v[0]);
+        sp[2] = dot(m[0], v[1]) + dot(m[1], v[0]);
         auto mac = [](std::int64_t x, std::int32_t u, std::int32_t w) { return x + mul_wide(u, w); };
         // The corners' coefficients first (they fail first near a highlight), then those of {i, i, j}, then {0, 1, 2}.
         for (int i = 0; i < 3; ++i)
-            if (mac(mul_wide(a2[i], b[i][i]), -cjk[i][i], f[i]) >= 0) return false;
+            if (mac(mul_wide(a2[i], bd[i]), cd[i], f[i]) >= 0) return false;
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) {
                 if (i == j) continue;
-                const std::int32_t sij = b[i][j] + b[j][i];
-                std::int64_t x = mul_wide(a2[i], sij);
-                x = mac(x, a2[j], b[i][i]);
-                x = mac(x, -cjk[i][i], f[j]);
-                x = mac(x, -2 * cjk[i][j], f[i]);
+                const int k = 3 - i - j;  // the pair {i, j}
+                std::int64_t x = mul_wide(a2[i], sp[k]);
+                x = mac(x, a2[j], bd[i]);
+                x = mac(x, cd[i], f[j]);
+                x = mac(x, cp[k], f[i]);
                 if (x >= 0) return false;
             }
-        std::int64_t x = mul_wide(a2[0], s12);
-        x = mac(x, a2[1], s02);
-        x = mac(x, a2[2], s01);
-        x = mac(x, -2 * c01, f[2]);
-        x = mac(x, -2 * c02, f[1]);
-        x = mac(x, -2 * c12, f[0]);
+        std::int64_t x = mul_wide(a2[0], sp[0]);
+        x = mac(x, a2[1], sp[1]);
+        x = mac(x, a2[2], sp[2]);
+        x = mac(x, cp[2], f[2]);
+        x = mac(x, cp[1], f[1]);
+        x = mac(x, cp[0], f[0]);
         return x < 0;
     }
     // A triangle's steps gn (normal) and gp (position, v = -p) per pixel; without the view's (|v|², n·v, L·v)

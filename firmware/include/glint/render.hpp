@@ -337,7 +337,8 @@ struct RampSpans {
 // none can show, whose `steps` have no view, and at the pixels a failed test rules out: run_skip). The
 // rasterizer hands over whole spans (span()), or with the depth test and a ramp under one light a chunk's
 // rows at once (rows(): the triangle's choices made once per chunk, M3 bench_phong -96 k; where the runs
-// are long, each run's polynomials from the chunk's anchor, DirectionalPhong::Anchor: M3 -57 k, M0+ -1.6 M);
+// are long, each run's polynomials from the chunk's anchor, DirectionalPhong::Anchor: M3 -57 k, M0+ -1.6 M;
+// a unit triangle's rows of one run each by a walk of their own, unit_rows, on cores with a 64-bit product);
 // the model's colour is a function of its own (it needs every register, the walk keeps its values and the
 // depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
 // fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.
@@ -473,15 +474,16 @@ struct PhongSpans {
             std::uint32_t ne = (1u << 30) - run.nn[0], dn = 0u - (run.nn[1] + st.nn2), a = static_cast<std::uint32_t>(run.a);
             std::uint32_t zacc = za + static_cast<std::uint32_t>(c0) * dz;
             std::uint16_t* zp = z + c0;
-            // (A pixel as wide as its depth: one pointer walks both, the pixel at a fixed offset from it.)
+            // (A pixel as wide as its depth: one pointer walks both, the pixel at a fixed address offset from it,
+            // the frame and the depth being separate arrays.)
             constexpr bool paired = Format::bytes == sizeof(std::uint16_t);
-            const std::ptrdiff_t off = (line + c0 * Format::bytes) - reinterpret_cast<std::uint8_t*>(zp);
+            const std::uintptr_t off = reinterpret_cast<std::uintptr_t>(line + c0 * Format::bytes) - reinterpret_cast<std::uintptr_t>(zp);
             std::uint8_t* q = line + c0 * Format::bytes;
             [[maybe_unused]] std::uint32_t next = 0;  // Spec: the run's next pixel to be tested (run_skip)
             const auto count = static_cast<std::uint32_t>(len);
             for (std::uint32_t left = count; left != 0; --left) {
                 [&]() __attribute__((always_inline)) {
-                    std::uint8_t* const p = paired ? reinterpret_cast<std::uint8_t*>(zp) + off : q;
+                    std::uint8_t* const p = paired ? reinterpret_cast<std::uint8_t*>(reinterpret_cast<std::uintptr_t>(zp) + off) : q;
                     const auto z16 = static_cast<std::uint16_t>(zacc >> step_bits);
                     zacc += dz;
                     if (z16 >= *zp) return;

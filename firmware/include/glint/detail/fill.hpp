@@ -1,10 +1,10 @@
 // glint/detail/fill.hpp — filling memory with a 32-bit pattern, the cost of clearing a frame.
 //
 // Conventions
-//   - fill_words(p, n, w): n words at p (word-aligned) set to w. On Cortex-M four words go out per STM
-//     instruction (both ARMv6-M and ARMv7-M have STMIA with low registers), 8 words per turn of the loop:
-//     about half an instruction per word instead of two or three for a loop of single stores. Elsewhere, and
-//     in -Os builds (size first), a plain loop the compiler vectorises or keeps small.
+//   - fill_words(p, n, w): n words at p (word-aligned) set to w. On Cortex-M several words go out per STM
+//     instruction: four on ARMv6-M (STMIA takes low registers only), 8 words per turn of the loop; eight on
+//     ARMv7-M, 16 per turn (about a quarter of an instruction per word). Elsewhere, and in -Os builds (size
+//     first), a plain loop the compiler vectorises or keeps small.
 #pragma once
 
 #include <cstddef>
@@ -13,7 +13,22 @@
 namespace glint::detail {
 
 inline void fill_words(std::uint32_t* p, std::size_t n, std::uint32_t w) {
-#if defined(__arm__) && defined(__thumb__) && !defined(__OPTIMIZE_SIZE__)
+#if defined(__arm__) && defined(__thumb2__) && !defined(__ARM_ARCH_6M__) && !defined(__OPTIMIZE_SIZE__)
+    // Fixed registers, so that the register list is ascending (what STM stores in order anyway).
+    register std::uint32_t a asm("r0") = w;
+    register std::uint32_t b asm("r1") = w;
+    register std::uint32_t c asm("r2") = w;
+    register std::uint32_t d asm("r3") = w;
+    register std::uint32_t e asm("r4") = w;
+    register std::uint32_t f asm("r5") = w;
+    register std::uint32_t g asm("r6") = w;
+    register std::uint32_t h asm("r7") = w;
+    for (; n >= 16; n -= 16)
+        asm volatile("stmia %0!, {%1, %2, %3, %4, %5, %6, %7, %8}\n\tstmia %0!, {%1, %2, %3, %4, %5, %6, %7, %8}"
+                     : "+r"(p)
+                     : "r"(a), "r"(b), "r"(c), "r"(d), "r"(e), "r"(f), "r"(g), "r"(h)
+                     : "memory");
+#elif defined(__arm__) && defined(__thumb__) && !defined(__OPTIMIZE_SIZE__)
     // Fixed low registers, so that the register list is ascending (what STM stores in order anyway).
     register std::uint32_t a asm("r0") = w;
     register std::uint32_t b asm("r1") = w;
