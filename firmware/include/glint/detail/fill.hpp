@@ -12,8 +12,17 @@
 
 namespace glint::detail {
 
-inline void fill_words(std::uint32_t* p, std::size_t n, std::uint32_t w) {
 #if defined(__arm__) && defined(__thumb2__) && !defined(__ARM_ARCH_6M__) && !defined(__OPTIMIZE_SIZE__)
+#define GLINT_FILL_STM8 1
+// (Not inlined there: eight fixed registers would otherwise shape the caller's allocation, where a frame's
+// render loop is inlined around the clear: M3 edges_band16 +1.5 %.)
+#define GLINT_FILL_INLINE [[gnu::noinline]] inline
+#else
+#define GLINT_FILL_INLINE inline
+#endif
+
+GLINT_FILL_INLINE void fill_words(std::uint32_t* p, std::size_t n, std::uint32_t w) {
+#if defined(GLINT_FILL_STM8)
     // Fixed registers, so that the register list is ascending (what STM stores in order anyway).
     register std::uint32_t a asm("r0") = w;
     register std::uint32_t b asm("r1") = w;
@@ -28,6 +37,10 @@ inline void fill_words(std::uint32_t* p, std::size_t n, std::uint32_t w) {
                      : "+r"(p)
                      : "r"(a), "r"(b), "r"(c), "r"(d), "r"(e), "r"(f), "r"(g), "r"(h)
                      : "memory");
+    if (n >= 8) {
+        asm volatile("stmia %0!, {%1, %2, %3, %4, %5, %6, %7, %8}" : "+r"(p) : "r"(a), "r"(b), "r"(c), "r"(d), "r"(e), "r"(f), "r"(g), "r"(h) : "memory");
+        n -= 8;
+    }
 #elif defined(__arm__) && defined(__thumb__) && !defined(__OPTIMIZE_SIZE__)
     // Fixed low registers, so that the register list is ascending (what STM stores in order anyway).
     register std::uint32_t a asm("r0") = w;
