@@ -498,16 +498,7 @@ struct PhongSpans {
                             ndl = Model::refine_ndl(nn, static_cast<std::int32_t>(a), h, rn);  // as runs()
                             const std::uint32_t bound = floors[entry(ndl) & floor_mask];
                             const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);  // (far: no least to test)
-                            const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.nv[0]) +
-                                                                      i * (static_cast<std::uint32_t>(run.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
-                            const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
-                            std::int32_t sv = 0;
-                            next = i + 1;
-                            if (Model::may_show(bound, ndl, h, rn, nv, vv, lv, sv)) {
-                                if (highlight(p, ndl, sv, vv)) return;
-                            } else if (bound == model.below || !Model::may_show_from(model.below, sv, vv)) {
-                                next += skip(sv, vv);
-                            }
+                            if (tested<true>(p, run, st, i, vv, bound, model.below, ndl, h, rn, next)) return;
                             ndl <<= 2;
                         }
                     }
@@ -601,18 +592,7 @@ struct PhongSpans {
                             // The view's values at i (at()'s Horner forms), only where the pixel is tested.
                             const std::uint32_t vv = run.vv[0] + i * (run.vv[1] + i * st.vv2);
                             if (vv < (Model::least_nn << 2)) return pixel_run(p, run, i, c, row);
-                            const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.nv[0]) +
-                                                                      i * (static_cast<std::uint32_t>(run.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
-                            const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
-                            std::int32_t sv = 0;
-                            next = i + 1;
-                            if (Model::may_show(bound, ndl, h, rn, nv, vv, lv, sv)) {
-                                if (highlight(p, ndl, sv, vv)) return;
-                            } else if (!Ramp || bound == below || !Model::may_show_from(below, sv, vv)) {
-                                // (Not where only the entry's floor failed: skip() would give 0 there, after its root,
-                                // which costs more than this test: M0+ bench_phong +0.29 M without it.)
-                                next += skip(sv, vv);
-                            }
+                            if (tested<Ramp>(p, run, st, i, vv, bound, below, ndl, h, rn, next)) return;
                             if constexpr (coarse) ndl <<= 2;  // (exact: the entry as from 29 bits)
                         }
                     }
@@ -631,6 +611,26 @@ struct PhongSpans {
             run_at(c, len);
             c += len;
         }
+    }
+    // The highlight's test at a run's lit pixel i (runs(), unit_rows()), from its |v|² (vv), the bound of its entry
+    // (or the model's below) and run_ndl's results: true where highlight() stored the pixel's colour; else the pixel
+    // is its diffuse colour, and `next` (the run's next pixel to test) is past the pixels a failed test rules out.
+    template <bool Ramp>
+    [[gnu::always_inline]] bool tested(std::uint8_t* p, const typename Model::Run& run, const typename Model::RunSteps& st, std::uint32_t i, std::uint32_t vv,
+                                       std::uint32_t bound, std::uint32_t below, std::uint32_t ndl, int h, std::uint32_t rn, std::uint32_t& next) const {
+        const auto nv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.nv[0]) +
+                                                  i * (static_cast<std::uint32_t>(run.nv[1]) + i * static_cast<std::uint32_t>(st.nv2)));
+        const auto lv = static_cast<std::int32_t>(static_cast<std::uint32_t>(run.lv) + i * static_cast<std::uint32_t>(st.lv1));
+        std::int32_t sv = 0;
+        next = i + 1;
+        if (Model::may_show(bound, ndl, h, rn, nv, vv, lv, sv)) {
+            if (highlight(p, ndl, sv, vv)) return true;
+        } else if (!Ramp || bound == below || !Model::may_show_from(below, sv, vv)) {
+            // (Not where only the entry's floor failed: skip() would give 0 there, after its root, which costs
+            // more than this test: M0+ bench_phong +0.29 M without it.)
+            next += skip(sv, vv);
+        }
+        return false;
     }
     // (Functions of their own: span()'s walk of the exact planes keeps its registers.)
     template <bool Test>
