@@ -19,7 +19,9 @@ file(MAKE_DIRECTORY ${baked_dir})
 # depth test, which the standard scene has none of, drawn by the same walks (their checksums must equal too):
 # edges.toml's two lights take Gouraud's channel-by-channel walk and Phong's exact weights per pixel,
 # edges_ramp.toml's one the colour ramp's walk and Phong's runs through the ramp; flat, the firmware's call per
-# pixel behind the depth test (the host draws flat through a ramp of one entry: detail::flat_as_ramp).
+# pixel behind the depth test (the host draws flat through a ramp of one entry: detail::flat_as_ramp);
+# wide_phong.toml's spans longer than a Phong run, which the cores walk in different ways (PhongSpans::unit_rows
+# where a 64-bit product is one instruction).
 set(configs
   "flat:standard:flat:--depth-buffer:flat, z-buffer"
   "gouraud:standard:gouraud:--depth-buffer:Gouraud, z-buffer"
@@ -29,7 +31,8 @@ set(configs
   "edges_ramp:edges_ramp:gouraud:--depth-buffer:Gouraud through colour ramps, spans clipped and occluded (edges_ramp.toml)"
   "edges_flat:edges:flat:--depth-buffer:flat, z-buffer, spans clipped and occluded (edges.toml)"
   "edges_phong:edges:phong:--depth-buffer:Phong, two lights, spans clipped and occluded (edges.toml)"
-  "edges_ramp_phong:edges_ramp:phong:--depth-buffer:Phong through colour ramps, spans clipped and occluded (edges_ramp.toml)")
+  "edges_ramp_phong:edges_ramp:phong:--depth-buffer:Phong through colour ramps, spans clipped and occluded (edges_ramp.toml)"
+  "wide_phong:wide_phong:phong:--depth-buffer:Phong + specular, spans wider than a run and clipped (wide_phong.toml)")
 set(frames 2)
 # The header of the README's table; each test writes one row (mcu_bench.py).
 file(WRITE ${GLINT_REPORT_DIR}/mcu.0_header.txt

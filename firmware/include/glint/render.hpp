@@ -450,8 +450,8 @@ struct PhongSpans {
             runs<true, Spec, true, Unit, Lit, Close, true>(frame.at(c0, row + i - band), z + c0, za + static_cast<std::uint32_t>(c0) * dz, dz, row + i, c0, c1, &an);
         }
     }
-    // rows_of()'s walk of a unit triangle's rows first.. from the anchor an (set), each row's span one run within its
-    // reach (as runs() checks it): returns the first row it does not draw (n: all). The pixels as runs() walks
+    // rows_of()'s walk of a unit triangle's rows first.. from the anchor an (set), each row's span one run (at most
+    // st.length pixels) within its reach (as runs() checks it): returns the first row it does not draw (n: all). The pixels as runs() walks
     // them (Spec: with the highlight's tests), but where every |v|² is far above the least (long runs: growth()'s
     // far), so that no pixel needs the per-pixel model.
     template <bool Spec, bool Lit, bool Close>
@@ -468,7 +468,9 @@ struct PhongSpans {
             const int c0 = spans[r][0], c1 = spans[r][1];
             if (c0 >= c1) continue;
             const int len = c1 - c0, dx = c0 - an.c, dy = row + r - an.row;
-            if (dy - dx > reach || dy + dx + len - 1 > reach) return r;
+            // (A longer span is runs()'s, in runs of st.length: each tests its first pixel, so the pixels stay
+            // those of the cores without this walk.)
+            if (len > static_cast<int>(st.length) || dy - dx > reach || dy + dx + len - 1 > reach) return r;
             typename Model::Run run;
             Model::template from_anchor<Spec>(run, an, st, dx, dy);
             std::uint32_t ne = (1u << 30) - run.nn[0], dn = 0u - (run.nn[1] + st.nn2), a = static_cast<std::uint32_t>(run.a);
