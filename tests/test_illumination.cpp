@@ -787,8 +787,9 @@ TEST(Illumination, HighlightFreeTrianglesShowNoHighlight) {
                 "with a highlight seen; closest passed R·V - r0 = %.4f\n",
                 passed[0], passed[1], passed[2], tried[0], tried[1], tried[2], samples, rejected_with_highlight, closest);
     // Not vacuous: it passes most of these triangles that show no highlight (the Bernstein bound is nearly
-    // exact: some pass within its margin of 3·2^-10 of the window, 0.0029), none under n = 1 (whose window
-    // reaches R·V = 2^-15: the bound then has no margin to give), and it rejects the ones with a highlight.
+    // exact: some pass within its margin of 3·2^-10 of the window, 0.0029), under n = 1 too (whose window
+    // reaches R·V = 2^-15: the bound's threshold is negative there), and it rejects the ones with a highlight.
+    EXPECT_GT(passed[0], tried[0] / 5);
     EXPECT_GT(passed[1], tried[1] * 2 / 5);
     EXPECT_GT(passed[2], tried[2] * 4 / 5);
     EXPECT_GT(closest, -0.004);

@@ -159,8 +159,9 @@ struct DirectionalPhong {
     std::uint32_t below = 0;
     // r0 less 2^-10 (26 fraction bits): a run's pixel whose R·V is surely below it (run_skip) shows no highlight.
     std::uint32_t r0_margin = 0;
-    // highlight_free()'s threshold: r0 less 3·2^-10 (26 fraction bits); 0: none (a window reaching that far).
-    std::uint32_t free_t = 0;
+    // highlight_free()'s threshold: r0 less 3·2^-10 (26 fraction bits; negative for a window reaching R·V below
+    // 3·2^-10, n below about 1.8); the least int32: none.
+    std::int32_t free_t = INT32_MIN;
     // The table's window (1 - r0) at least 3/16 wide (n up to about 50, or no highlight): long runs
     // (RunSteps::length) keep the highlight's rounding, which grows as n·i², within the short runs' at n = 1000.
     bool long_highlight = true;
@@ -183,7 +184,7 @@ struct DirectionalPhong {
                 const auto r0 = static_cast<std::uint64_t>(zero_from >> 4);
                 below = static_cast<std::uint32_t>((r0 * r0 - ((r0 * r0) >> 12)) >> 28);
                 r0_margin = r0 > (1u << 16) ? static_cast<std::uint32_t>(r0 - (1u << 16)) : 0;
-                free_t = r0 > (3u << 16) ? static_cast<std::uint32_t>(r0 - (3u << 16)) : 0;
+                free_t = static_cast<std::int32_t>(r0) - (3 << 16);
             }
         }
         for (int i = 0; i < count; ++i) {
@@ -388,13 +389,15 @@ struct DirectionalPhong {
     // 2^12.5 long by the least pairwise product), sqrt(3) / 2^12 (v, likewise by v·c) and sqrt(3) / 2^14 (L);
     // R·V moves by at most twice the first plus the others (a normal turned by d turns R by 2d): 2^-9.8. f is
     // rounded down (h up: |n|² >= 0), |c| rounded up; t = r0 - 3·2^-10 covers these, the pixels' 2^-10 and
-    // L's length (2^14 less at most sqrt(3)). Cost on Cortex-M3: one inverse root, 25 dot products and 39
-    // 64-bit products per triangle.
+    // L's length (2^14 less at most sqrt(3)). Where t <= 0 (a window reaching below 3·2^-10, n below about 1.8),
+    // |v| <= max_k |v_k| bounds t |v| from below instead (each |v_k| by its components' magnitudes' sum: longer,
+    // which only lowers the threshold), so f_k = L·v_k + t max |v_k|. Cost on Cortex-M3: one inverse root, 25 dot products and 39 64-bit products per
+    // triangle.
     [[gnu::noinline]] constexpr bool highlight_free(const std::int32_t (&n)[3][3], const std::int32_t (&p)[3][3]) const {
         if (shininess == nullptr) return true;
         if (count != 1) return false;
-        const std::uint32_t t = free_t;
-        if (t == 0) return false;  // (a window reaching R·V <= 3·2^-10, n below about 1.8: the bound takes t > 0)
+        const std::int32_t t = free_t;
+        if (t < -(3 << 16)) return false;  // (no window: see free_t)
         std::int32_t m[3][3], v[3][3], l[3];
         std::uint32_t big = 0;
         for (int k = 0; k < 3; ++k)
@@ -420,16 +423,27 @@ struct DirectionalPhong {
         const std::int32_t c00 = dot(m[0], m[0]), c11 = dot(m[1], m[1]), c22 = dot(m[2], m[2]), c01 = dot(m[0], m[1]), c02 = dot(m[0], m[2]),
                            c12 = dot(m[1], m[2]);
         if (min3(c00, c11, c22) < (1 << 25) || min3(c01, c02, c12) < (1 << 25)) return false;  // |n| >= 2^12.5 everywhere
-        // t |L| / |c| with 30 fraction bits, rounded down: rsqrt31 (from below) of |c|² shifted by 4^e into [2^30, 2^32)
-        // is 2^46 / (|c| 2^e).
-        const int e = (32 - bit_length(cc)) >> 1;
-        const std::uint32_t rc = rsqrt31(cc << (2 * e));
-        const auto q = static_cast<std::uint32_t>((std::uint64_t{t} * rc) >> (28 - e));  // (|L| as 2^14: below 2^30.5)
         // Per corner: 2 a_k, f_k, b_kk and -c_kk; per pair {j, k}: b_jk + b_kj and -2 c_jk (the terms they take).
         std::int32_t a2[3], f[3], bd[3], cd[3], sp[3], cp[3];
+        if (t > 0) {
+            // t |L| / |c| with 30 fraction bits, rounded down: rsqrt31 (from below) of |c|² shifted by 4^e into
+            // [2^30, 2^32) is 2^46 / (|c| 2^e).
+            const int e = (32 - bit_length(cc)) >> 1;
+            const std::uint32_t rc = rsqrt31(cc << (2 * e));
+            const auto q = static_cast<std::uint32_t>((static_cast<std::uint64_t>(t) * rc) >> (28 - e));  // (|L| as 2^14: below 2^30.5)
+            for (int k = 0; k < 3; ++k) f[k] = dot(l, v[k]) + static_cast<std::int32_t>((std::uint64_t{static_cast<std::uint32_t>(g[k])} * q) >> 30);
+        } else {
+            std::int32_t most = 0;  // max_k of |v_k|'s bound, below 2^14.6
+            for (const auto& vk : v) {
+                const std::int32_t sum = (vk[0] < 0 ? -vk[0] : vk[0]) + (vk[1] < 0 ? -vk[1] : vk[1]) + (vk[2] < 0 ? -vk[2] : vk[2]);
+                most = sum > most ? sum : most;
+            }
+            // t |L| max |v_k| (|L| as 2^14), rounded down: at least -3·2^-10 · 2^14.6 · 2^14.
+            const auto tv = static_cast<std::int32_t>((std::int64_t{t} * most) >> 12);
+            for (int k = 0; k < 3; ++k) f[k] = dot(l, v[k]) + tv;
+        }
         for (int k = 0; k < 3; ++k) {
             a2[k] = 2 * dot(m[k], l);
-            f[k] = dot(l, v[k]) + static_cast<std::int32_t>((std::uint64_t{static_cast<std::uint32_t>(g[k])} * q) >> 30);
             bd[k] = dot(m[k], v[k]);
         }
         cd[0] = -c00, cd[1] = -c11, cd[2] = -c22;
