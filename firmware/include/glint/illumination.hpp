@@ -380,9 +380,9 @@ struct DirectionalPhong {
     // non-negative there. h is a cubic form in w: h = Σ_ijk w_i w_j w_k (2 a_i b_jk - c_ij f_k) with a_i = n_i·L,
     // b_jk = n_j·v_k, c_ij = n_i·n_j, f_k = L·v_k + t v_k·c / |c|; on the triangle (w >= 0, Σ w = 1) it is a
     // weighted mean of its ten Bernstein coefficients, the means of those terms over the permutations of each
-    // multiset {i, j, k}. All ten negative: h < 0 everywhere, no highlight. (On the standard scene's sphere
-    // that is nearly the exact set: tests/test_illumination.cpp checks the claim against the model; the
-    // normal-and-view cones this replaced left a third more pixels to the highlight test.)
+    // multiset {i, j, k}. All ten negative: h < 0 everywhere, no highlight. (tests/test_illumination.cpp checks
+    // the claim against the model and prints how many of its random triangles pass: more than the normal and
+    // view cones this replaced passed.)
     // In integers: the normals and L read at 2^-16 (about 14 bits), the eye vectors shifted to below 2^13 per
     // component; every dot product is then exact in 32 bits and every coefficient in 64. Reading the
     // corners so turns the pixels' directions by at most sqrt(3) / 2^12.5 (n, whose combinations are at least
@@ -391,8 +391,8 @@ struct DirectionalPhong {
     // rounded down (h up: |n|² >= 0), |c| rounded up; t = r0 - 3·2^-10 covers these, the pixels' 2^-10 and
     // L's length (2^14 less at most sqrt(3)). Where t <= 0 (a window reaching below 3·2^-10, n below about 1.8),
     // |v| <= max_k |v_k| bounds t |v| from below instead (each |v_k| by its components' magnitudes' sum: longer,
-    // which only lowers the threshold), so f_k = L·v_k + t max |v_k|. Cost on Cortex-M3: one inverse root, 25 dot products and 39 64-bit products per
-    // triangle.
+    // which only lowers the threshold), so f_k = L·v_k + t max |v_k|.
+    // Cost per triangle: at most one inverse root, 25 dot products of 32 bits and 39 products of 64.
     [[gnu::noinline]] constexpr bool highlight_free(const std::int32_t (&n)[3][3], const std::int32_t (&p)[3][3]) const {
         if (shininess == nullptr) return true;
         if (count != 1) return false;
@@ -522,6 +522,12 @@ struct DirectionalPhong {
         Run at;      // the anchor's own run: the polynomials' coefficients of 1 and dx there
         std::uint32_t nny, vvy;  // their coefficients of dy there (|n|², |v|², n·v; a's and lv's are the triangle's)
         std::int32_t nvy;
+        // Whether every pixel of a run of len pixels from dx columns right of the anchor and dy >= 0 rows below it
+        // is within m = |DX| + DY <= long_run - 1 of it (a long run's bound): the run's two ends are.
+        static constexpr bool reaches(int dx, int dy, int len) {
+            constexpr int reach = static_cast<int>(long_run) - 1;
+            return dy - dx <= reach && dy + dx + len - 1 <= reach;
+        }
     };
     // The triangle's coefficients along y (gny, gpy: the normal's and the position's steps per row), as
     // run_steps() forms those along x.

@@ -451,7 +451,7 @@ struct PhongSpans {
         }
     }
     // rows_of()'s walk of a unit triangle's rows first.. from the anchor an (set), each row's span one run (at most
-    // st.length pixels) within its reach (as runs() checks it): returns the first row it does not draw (n: all). The pixels as runs() walks
+    // st.length pixels) within the anchor's reach (Anchor::reaches): returns the first row it does not draw (n: all). The pixels as runs() walks
     // them (Spec: with the highlight's tests), but where every |v|² is far above the least (long runs: growth()'s
     // far), so that no pixel needs the per-pixel model.
     template <bool Spec, bool Lit, bool Close>
@@ -459,7 +459,6 @@ struct PhongSpans {
                                     std::uint16_t* z, const int z_stride, const typename Model::Anchor& an) const {
         const typename Model::RunSteps& st = *steps;
         if (!st.rows) return first;
-        constexpr int reach = static_cast<int>(Model::long_run) - 1;
         const std::uint32_t ddn = 0u - 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
         const std::uint8_t* const entries = ramp;
         std::uint8_t* line = frame.at(0, row + first - band);
@@ -470,7 +469,7 @@ struct PhongSpans {
             const int len = c1 - c0, dx = c0 - an.c, dy = row + r - an.row;
             // (A longer span is runs()'s, in runs of st.length: each tests its first pixel, so the pixels stay
             // those of the cores without this walk.)
-            if (len > static_cast<int>(st.length) || dy - dx > reach || dy + dx + len - 1 > reach) return r;
+            if (len > static_cast<int>(st.length) || !Model::Anchor::reaches(dx, dy, len)) return r;
             typename Model::Run run;
             Model::template from_anchor<Spec>(run, an, st, dx, dy);
             std::uint32_t ne = (1u << 30) - run.nn[0], dn = 0u - (run.nn[1] + st.nn2), a = static_cast<std::uint32_t>(run.a);
@@ -547,15 +546,14 @@ struct PhongSpans {
         auto run_at = [&](const int c, const int len) __attribute__((always_inline)) {
             typename Model::Run run;
             if constexpr (Rows) {
-                // Every pixel of the run within m = |dx| + dy <= reach of the anchor (dy >= 0: the rows go down).
-                constexpr int reach = static_cast<int>(Model::long_run) - 1;  // the greatest m of a long run's bound
+                // Every pixel of the run within a long run's reach of the anchor (dy >= 0: the rows go down).
                 bool started = false;
                 if (!st.rows) {
                     start_run(run, c, row);
                     started = true;
                 } else if (an->set) {  // (an's pixel read only once set)
                     const int dx = c - an->c, dy = row - an->row;
-                    started = dy - dx <= reach && dy + dx + len - 1 <= reach;
+                    started = Model::Anchor::reaches(dx, dy, len);
                     if (started) Model::template from_anchor<Spec>(run, *an, st, dx, dy);
                 }
                 if (!started) start_anchor(run, *an, c, row);
