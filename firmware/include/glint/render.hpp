@@ -36,6 +36,7 @@
 #include <type_traits>
 
 #include "glint/color.hpp"
+#include "glint/detail/phong_rows_asm.hpp"
 #include "glint/detail/span_asm.hpp"
 #include "glint/detail/span_sse2.hpp"
 #include "glint/features.hpp"
@@ -459,6 +460,15 @@ struct PhongSpans {
                                     std::uint16_t* z, const int z_stride, const typename Model::Anchor& an) const {
         const typename Model::RunSteps& st = *steps;
         if (!st.rows) return first;
+#if defined(GLINT_PHONG_ROWS_ASM)
+        // Without the view, lit and close (the common free triangle) in RGB565: the assembly's walk.
+        if constexpr (!Spec && Lit && Close && std::is_same_v<Format, Rgb565>) {
+            std::uint8_t* const p = frame.at(0, row + first - band);
+            if (st.length == Model::long_run &&
+                ((reinterpret_cast<std::uintptr_t>(p) | reinterpret_cast<std::uintptr_t>(ramp) | static_cast<std::uintptr_t>(frame.stride)) & 1u) == 0)
+                return free_rows_asm(row, first, n, spans, za, dz, dzy, z, z_stride, an, p);
+        }
+#endif
         const std::uint32_t ddn = 0u - 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
         const std::uint8_t* const entries = ramp;
         std::uint8_t* line = frame.at(0, row + first - band);
@@ -512,6 +522,41 @@ struct PhongSpans {
         }
         return n;
     }
+#if defined(GLINT_PHONG_ROWS_ASM)
+    // unit_rows<false, true, true> by the assembly (detail/phong_rows_asm.hpp): its block from the anchor, rows
+    // first.. (line: row first's pixel of column 0).
+    int free_rows_asm(int row, int first, int n, const std::int32_t (*spans)[2], std::uint32_t za, std::uint32_t dz, std::uint32_t dzy,
+                      std::uint16_t* z, int z_stride, const typename Model::Anchor& an, std::uint8_t* line) const {
+        const typename Model::RunSteps& st = *steps;
+        detail::PhongFreeRows job;
+        const int dy = row + first - an.row;
+        const auto y = static_cast<std::uint32_t>(dy);
+        job.spans = spans[first];
+        job.dy = dy;
+        job.spans_end = spans[n];
+        job.dx0 = -an.c;
+        job.z_stride = 2 * static_cast<std::uint32_t>(z_stride);
+        job.pixel_stride = static_cast<std::uint32_t>(frame.stride);
+        job.zA = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(z)) - y * job.z_stride;
+        job.pA = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(line)) - y * job.pixel_stride;
+        job.zaA = za - y * dzy;
+        job.dzy = dzy;
+        job.nn0 = an.at.nn[0];
+        job.nny = an.nny;
+        job.nn_yy = st.nn_yy;
+        job.nn1 = an.at.nn[1];
+        job.nn_xy = st.nn_xy;
+        job.a = static_cast<std::uint32_t>(an.at.a);
+        job.a_y = static_cast<std::uint32_t>(st.a_y);
+        job.nn2 = st.nn2;
+        job.dz = dz;
+        job.ddn = 2 * st.nn2;
+        job.da = static_cast<std::uint32_t>(st.a1);
+        job.ramp = reinterpret_cast<const std::uint16_t*>(ramp);
+        detail::phong_free_rows_rgb565_asm(&job);
+        return static_cast<int>(job.spans - spans[0]) / 2;
+    }
+#endif
     // Runs of pixels: each pixel's N·L, |n|² and n·L stepped by differences here (the same values as at()'s,
     // modulo 2^32); a pixel without a highlight takes its ramp entry (Ramp) or the diffuse colour, one that
     // may show one (Spec: the runs have the view's polynomials, DirectionalPhong::may_show, evaluated only at

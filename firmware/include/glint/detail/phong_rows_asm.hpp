@@ -1,0 +1,146 @@
+// glint/detail/phong_rows_asm.hpp — the rows of a Phong triangle without a highlight, from its chunk's anchor,
+// in ARMv7-M assembly (render.hpp's PhongSpans::unit_rows for a triangle that is unit, lit and close, RGB565).
+//
+// Conventions
+//   - The same pixels as unit_rows' C++ walk, bit for bit (the QEMU benchmarks' checksums on Cortex-M3 equal the
+//     host's, which walks them in C++; so do those of Cortex-M0+, which walks them by runs()): each row's
+//     run from the anchor by DirectionalPhong::from_anchor's polynomials, every product and sum modulo 2^32 as
+//     there; per pixel the depth acc >> 14 as 16 bits, drawn when below the stored one, N·L with 29 fraction
+//     bits as hi(a, 2^31 + e + 3·hi(e, e)) (series_root<false, true>, e = 2^30 - |n|²), the ramp's entry
+//     (N·L + 2^13) >> 19 (PhongSpans::entry29) copied; then e, its difference, n·L and the depth step.
+//   - Why assembly: GCC 12 keeps the pixel loop's thirteen values in registers but spills the row's (the
+//     anchor's polynomials, the pointers, the checks): about 77 instructions per row in C++ against some 50
+//     here, where a chunk's rows hold about nine pixels each (tests/mcu/profile.py).
+//   - Rows are walked from the block's `spans` until one is not this walk's (longer than a long run, or not
+//     within the anchor's reach: DirectionalPhong::Anchor::reaches) or the chunk ends; `spans` is left at that
+//     row, the only field the caller reads back.
+//   - Halfword stores: the caller checks that the frame and the ramp are 2-byte aligned.
+//   - Compiled only for ARMv7-M (GLINT_PHONG_ROWS_ASM): elsewhere unit_rows walks in C++ (ARMv6-M has no
+//     unit_rows at all: its 64-bit products are emulated).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#if defined(__GNUC__) && (defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__))
+#define GLINT_PHONG_ROWS_ASM 1
+
+namespace glint::detail {
+
+// The block phong_free_rows_rgb565_asm reads (offsets asserted below). A row's offset from the anchor, dy, is
+// stepped here; its pointers and depth are formed from dy (zA, pA, zaA: those of the row dy = 0, modulo 2^32).
+struct PhongFreeRows {
+    const std::int32_t* spans;      // (c0, c1) of the current row, c0 >= c1 for an empty one
+    std::int32_t dy;                // the current row's offset from the anchor's
+    const std::int32_t* spans_end;  // past the chunk's last row's
+    std::int32_t dx0;               // minus the anchor's column: a span's dx = c0 + dx0
+    std::uint32_t zA, z_stride;     // the depth of column 0 at dy = 0 (an address modulo 2^32); bytes per row
+    std::uint32_t pA, pixel_stride; // the pixel of column 0 at dy = 0, likewise; bytes per row
+    std::uint32_t zaA, dzy;         // the depth accumulator at column 0 at dy = 0; its step per row
+    // from_anchor's coefficients: the anchor's run (|n|²: nn0 + dy·(nny + dy·nn_yy), its coefficient of dx
+    // nn1 + dy·nn_xy; n·L: a + dy·a_y) and the triangle's nn2 (of dx²).
+    std::uint32_t nn0, nny, nn_yy, nn1, nn_xy, a, a_y, nn2;
+    // Loaded once: the depth's step per column, 2·nn2 (the step of e's difference), n·L's step, the ramp.
+    std::uint32_t dz, ddn, da;
+    const std::uint16_t* ramp;
+};
+static_assert(offsetof(PhongFreeRows, zA) == 16 && offsetof(PhongFreeRows, zaA) == 32 && offsetof(PhongFreeRows, nn0) == 40 &&
+              offsetof(PhongFreeRows, a) == 60 && offsetof(PhongFreeRows, nn2) == 68 && offsetof(PhongFreeRows, dz) == 72 &&
+              offsetof(PhongFreeRows, ramp) == 84 && sizeof(void*) == 4,
+              "phong_free_rows_rgb565_asm: the block's layout");
+
+// Registers in the pixel loop: r0 the depth accumulator, r1 e, r2 e's difference, r3 n·L, r4-r7 the constants
+// (dz, ddn, da, the ramp), r9 the byte index from -2n up to 0, r10 and r11 the ends of the pixels and the depths,
+// r8 and r12 temporaries; lr the block throughout.
+[[gnu::naked, gnu::noinline]] inline void phong_free_rows_rgb565_asm([[maybe_unused]] PhongFreeRows* rows) {
+    asm volatile(
+        "push  {r4-r11, lr}\n\t"
+        "mov   lr, r0\n\t"
+        "ldrd  r4, r5, [lr, #72]\n\t"    // dz, ddn
+        "ldrd  r6, r7, [lr, #80]\n"      // da, the ramp
+        "1:\n\t"
+        "ldm   lr, {r0-r3}\n\t"          // spans, dy, spans_end, dx0
+        "cmp   r0, r2\n\t"
+        "beq   9f\n\t"
+        "ldrd  r8, r9, [r0], #8\n\t"     // c0, c1
+        "cmp   r8, r9\n\t"
+        "bge   5f\n\t"                   // an empty row
+        "sub   r11, r9, r8\n\t"          // its length
+        "cmp   r11, #64\n\t"             // (longer than a long run: runs()')
+        "bgt   9f\n\t"
+        "add   r3, r3, r8\n\t"           // dx
+        "sub   r10, r1, r3\n\t"          // Anchor::reaches: dy - dx <= 63,
+        "cmp   r10, #63\n\t"
+        "bgt   9f\n\t"
+        "add   r10, r1, r3\n\t"
+        "add   r10, r10, r11\n\t"        // dy + dx + len <= 64
+        "cmp   r10, #64\n\t"
+        "bgt   9f\n\t"
+        "add   r2, r1, #1\n\t"
+        "strd  r0, r2, [lr]\n\t"         // the next row's spans and dy
+        "ldrd  r10, r11, [lr, #16]\n\t"
+        "mla   r11, r1, r11, r10\n\t"    // the row's depths
+        "ldrd  r0, r2, [lr, #24]\n\t"
+        "mla   r10, r1, r2, r0\n\t"      // and pixels
+        "add   r11, r11, r9, lsl #1\n\t" // their ends
+        "add   r10, r10, r9, lsl #1\n\t"
+        "sub   r9, r8, r9\n\t"
+        "lsl   r9, r9, #1\n\t"           // -2n
+        "ldrd  r0, r2, [lr, #32]\n\t"
+        "mla   r0, r1, r2, r0\n\t"
+        "mla   r0, r8, r4, r0\n\t"       // the depth at c0
+        // from_anchor: r1 = dy, r3 = dx.
+        "ldrd  r2, r8, [lr, #60]\n\t"    // a, a_y
+        "mla   r2, r1, r8, r2\n\t"
+        "mla   r12, r3, r6, r2\n\t"      // n·L
+        "ldrd  r2, r8, [lr, #44]\n\t"    // nny, nn_yy
+        "mla   r2, r1, r8, r2\n\t"
+        "ldr   r8, [lr, #40]\n\t"        // nn0
+        "mla   r2, r1, r2, r8\n\t"       // |n|² at the row's dx = 0
+        "ldr   r8, [lr, #56]\n\t"        // nn_xy
+        "mul   r1, r1, r8\n\t"
+        "ldr   r8, [lr, #52]\n\t"        // nn1
+        "add   r1, r1, r8\n\t"           // its coefficient of dx
+        "ldr   r8, [lr, #68]\n\t"        // nn2
+        "mla   r1, r3, r8, r1\n\t"
+        "mla   r2, r3, r1, r2\n\t"       // |n|² at dx
+        "mla   r1, r3, r8, r1\n\t"       // the coefficient of i there
+        "add   r1, r1, r8\n\t"
+        "rsb   r8, r1, #0\n\t"           // e's difference: -(nn[1] + nn2)
+        "rsb   r1, r2, #0x40000000\n\t"  // e = 2^30 - |n|²
+        "mov   r2, r8\n\t"
+        "mov   r3, r12\n"
+        "2:\n\t"
+        "ldrh  r12, [r11, r9]\n\t"
+        "ubfx  r8, r0, #14, #16\n\t"
+        "cmp   r8, r12\n\t"
+        "bhs   3f\n\t"
+        "strh  r8, [r11, r9]\n\t"
+        "smull r8, r12, r1, r1\n\t"      // e²
+        "add   r12, r12, r12, lsl #1\n\t"
+        "add   r12, r12, r1\n\t"
+        "add   r12, r12, #0x80000000\n\t" // 2^31 + e + 3 e²: the inverse root
+        "umull r8, r12, r3, r12\n\t"     // N·L, 29 fraction bits
+        "add   r12, r12, #8192\n\t"
+        "lsr   r12, r12, #19\n\t"        // its entry
+        "ldrh  r12, [r7, r12, lsl #1]\n\t"
+        "strh  r12, [r10, r9]\n"
+        "3:\n\t"
+        "add   r0, r0, r4\n\t"
+        "add   r1, r1, r2\n\t"
+        "sub   r2, r2, r5\n\t"
+        "add   r3, r3, r6\n\t"
+        "adds  r9, r9, #2\n\t"
+        "bne   2b\n\t"
+        "b     1b\n"
+        "5:\n\t"                          // an empty row: the next one's spans and dy
+        "add   r1, r1, #1\n\t"
+        "strd  r0, r1, [lr]\n\t"
+        "b     1b\n"
+        "9:\n\t"
+        "pop   {r4-r11, pc}\n\t");
+}
+
+}  // namespace glint::detail
+
+#endif
