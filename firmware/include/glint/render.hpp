@@ -461,12 +461,12 @@ struct PhongSpans {
         const typename Model::RunSteps& st = *steps;
         if (!st.rows) return first;
 #if defined(GLINT_PHONG_ROWS_ASM)
-        // Without the view, lit and close (the common free triangle) in RGB565: the assembly's walk.
-        if constexpr (!Spec && Lit && Close && std::is_same_v<Format, Rgb565>) {
+        // Lit and close (the common unit triangle) in RGB565: the assembly's walk.
+        if constexpr (Lit && Close && std::is_same_v<Format, Rgb565>) {
             std::uint8_t* const p = frame.at(0, row + first - band);
             if (st.length == Model::long_run &&
                 ((reinterpret_cast<std::uintptr_t>(p) | reinterpret_cast<std::uintptr_t>(ramp) | static_cast<std::uintptr_t>(frame.stride)) & 1u) == 0)
-                return free_rows_asm(row, first, n, spans, za, dz, dzy, z, z_stride, an, p);
+                return rows_asm<Spec>(row, first, n, spans, za, dz, dzy, z, z_stride, an, p);
         }
 #endif
         const std::uint32_t ddn = 0u - 2 * st.nn2, da = static_cast<std::uint32_t>(st.a1);
@@ -523,12 +523,13 @@ struct PhongSpans {
         return n;
     }
 #if defined(GLINT_PHONG_ROWS_ASM)
-    // unit_rows<false, true, true> by the assembly (detail/phong_rows_asm.hpp): its block from the anchor, rows
-    // first.. (line: row first's pixel of column 0).
-    int free_rows_asm(int row, int first, int n, const std::int32_t (*spans)[2], std::uint32_t za, std::uint32_t dz, std::uint32_t dzy,
-                      std::uint16_t* z, int z_stride, const typename Model::Anchor& an, std::uint8_t* line) const {
+    // unit_rows<Spec, true, true> by the assembly (detail/phong_rows_asm.hpp): its block from the anchor, rows
+    // first.. (line: row first's pixel of column 0); returns the first row it did not draw.
+    template <bool Spec>
+    int rows_asm(int row, int first, int n, const std::int32_t (*spans)[2], std::uint32_t za, std::uint32_t dz, std::uint32_t dzy,
+                 std::uint16_t* z, int z_stride, const typename Model::Anchor& an, std::uint8_t* line) const {
         const typename Model::RunSteps& st = *steps;
-        detail::PhongFreeRows job;
+        std::conditional_t<Spec, detail::PhongViewRows, detail::PhongFreeRows> job;
         const int dy = row + first - an.row;
         const auto y = static_cast<std::uint32_t>(dy);
         job.spans = spans[first];
@@ -553,7 +554,35 @@ struct PhongSpans {
         job.ddn = 2 * st.nn2;
         job.da = static_cast<std::uint32_t>(st.a1);
         job.ramp = reinterpret_cast<const std::uint16_t*>(ramp);
-        detail::phong_free_rows_rgb565_asm(&job);
+        if constexpr (Spec) {
+            auto w = [](std::int32_t x) { return static_cast<std::uint32_t>(x); };
+            job.vv0a = an.at.vv[0];
+            job.vvy = an.vvy;
+            job.vv_yy = st.vv_yy;
+            job.vv1a = an.at.vv[1];
+            job.vv_xy = st.vv_xy;
+            job.nv0a = w(an.at.nv[0]);
+            job.nvy = w(an.nvy);
+            job.nv_yy = w(st.nv_yy);
+            job.nv1a = w(an.at.nv[1]);
+            job.nv_xy = w(st.nv_xy);
+            job.lva = w(an.at.lv);
+            job.lv_y = w(st.lv_y);
+            job.vv2 = st.vv2;
+            job.nv2 = w(st.nv2);
+            job.lv1 = w(st.lv1);
+            job.floors = floors;
+            job.floor_mask = floor_mask;
+            job.below = model.below;
+            job.spans_object = this;
+            job.highlight = [](const detail::PhongViewRows* b) {
+                return static_cast<const PhongSpans*>(b->spans_object)->highlight(b->p, b->ndl, b->sv, b->vv);
+            };
+            job.skip = [](const detail::PhongViewRows* b) { return static_cast<const PhongSpans*>(b->spans_object)->skip(b->sv, b->vv); };
+            detail::phong_view_rows_rgb565_asm(&job);
+        } else {
+            detail::phong_free_rows_rgb565_asm(&job);
+        }
         return static_cast<int>(job.spans - spans[0]) / 2;
     }
 #endif

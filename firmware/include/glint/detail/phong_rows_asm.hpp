@@ -141,6 +141,258 @@ static_assert(offsetof(PhongFreeRows, zA) == 16 && offsetof(PhongFreeRows, zaA) 
         "pop   {r4-r11, pc}\n\t");
 }
 
+// The block phong_view_rows_rgb565_asm reads and writes (offsets asserted below): phong_free_rows_rgb565_asm's
+// (the constants first here), the view's coefficients (|v|², n·v: as |n|²'s; L·v: lv + dy·lv_y + dx·lv1), the row's
+// run of them for the tests, and the calls for what the assembly leaves to C++ (the highlight's colour and the
+// pixels a failed test rules out: PhongSpans::highlight, skip), which read their arguments from the block.
+struct PhongViewRows {
+    std::uint32_t dz, ddn, da;  // loaded at each row (the tests take their registers)
+    const std::uint16_t* ramp;
+    const std::int32_t* spans;
+    std::int32_t dy;
+    const std::int32_t* spans_end;
+    std::int32_t dx0;
+    std::uint32_t zA, z_stride, pA, pixel_stride, zaA, dzy;
+    std::uint32_t nn0, nny, nn_yy, nn1, nn_xy, a, a_y, nn2;
+    std::uint32_t vv0a, vvy, vv_yy, vv1a, vv_xy;
+    std::uint32_t nv0a, nvy, nv_yy, nv1a, nv_xy;
+    std::uint32_t lva, lv_y;
+    std::uint32_t n;                    // the row's pixels
+    std::uint32_t vv0, vv1, vv2;        // the row's run: |v|² = vv0 + i·(vv1 + i·vv2)
+    std::uint32_t nv0, nv1, nv2;        // n·v, likewise
+    std::uint32_t lv0, lv1;             // L·v = lv0 + i·lv1
+    const std::uint32_t* floors;        // the highlight test's bound per entry (HighlightFloors), and its mask
+    std::uint32_t floor_mask;
+    std::uint32_t below;                // the model's bound
+    std::uint8_t* p;                    // the calls' arguments: the pixel, N·L (27 fraction bits), s, |v|²
+    std::uint32_t ndl;
+    std::int32_t sv;
+    std::uint32_t vv;
+    const void* spans_object;           // the PhongSpans the calls serve
+    bool (*highlight)(const PhongViewRows*);       // true: the pixel's colour stored
+    std::uint32_t (*skip)(const PhongViewRows*);   // the pixels after it the failed test rules out
+};
+static_assert(offsetof(PhongViewRows, spans) == 16 && offsetof(PhongViewRows, zA) == 32 && offsetof(PhongViewRows, nn0) == 56 &&
+              offsetof(PhongViewRows, a) == 76 && offsetof(PhongViewRows, nn2) == 84 && offsetof(PhongViewRows, vv0a) == 88 &&
+              offsetof(PhongViewRows, nv0a) == 108 && offsetof(PhongViewRows, lva) == 128 && offsetof(PhongViewRows, n) == 136 &&
+              offsetof(PhongViewRows, vv0) == 140 && offsetof(PhongViewRows, nv0) == 152 && offsetof(PhongViewRows, lv0) == 164 &&
+              offsetof(PhongViewRows, floors) == 172 && offsetof(PhongViewRows, below) == 180 && offsetof(PhongViewRows, p) == 184 &&
+              offsetof(PhongViewRows, sv) == 192 && offsetof(PhongViewRows, spans_object) == 200 && offsetof(PhongViewRows, highlight) == 204 &&
+              offsetof(PhongViewRows, skip) == 208,
+              "phong_view_rows_rgb565_asm: the block's layout");
+
+// unit_rows<true, true, true>: the free walk's rows and pixels, and at each pixel from the run's next to test on
+// (`next`: PhongSpans::tested) the highlight's test as unit_rows makes it: N·L refined by a Newton step
+// (refine_ndl), its entry's floor, n·v, |v|² and L·v by Horner at i, s = ((N·L · hi(n·v, rn/2)) >> 24) - L·v,
+// may_show's s > 0 and s² >= 16·bound·|v|²; where it may show, the highlight's call; where not, the skip's call
+// unless only the entry's floor failed (s² >= 16·below·|v|²); a pixel without a stored highlight takes the entry
+// of the refined N·L. Registers in the pixel loop: the free walk's, with lr `next` as a byte index like r9's
+// (-2n + 2·next) and the block at [sp]; a test saves r0-r3 on the stack, takes r4-r8 and r12 and reloads the
+// constants after.
+[[gnu::naked, gnu::noinline]] inline void phong_view_rows_rgb565_asm([[maybe_unused]] PhongViewRows* rows) {
+    asm volatile(
+        "push  {r4-r11, lr}\n\t"
+        "sub   sp, sp, #4\n\t"
+        "str   r0, [sp]\n\t"
+        "ldm   r0, {r4-r7}\n"            // dz, ddn, da, the ramp
+        "1:\n\t"
+        "ldr   lr, [sp]\n\t"             // the block
+        "add   r12, lr, #16\n\t"
+        "ldm   r12, {r0-r3}\n\t"         // spans, dy, spans_end, dx0
+        "cmp   r0, r2\n\t"
+        "beq   9f\n\t"
+        "ldrd  r8, r9, [r0], #8\n\t"     // c0, c1
+        "cmp   r8, r9\n\t"
+        "bge   5f\n\t"
+        "sub   r11, r9, r8\n\t"
+        "cmp   r11, #64\n\t"
+        "bgt   9f\n\t"
+        "add   r3, r3, r8\n\t"           // dx
+        "sub   r10, r1, r3\n\t"
+        "cmp   r10, #63\n\t"
+        "bgt   9f\n\t"
+        "add   r10, r1, r3\n\t"
+        "add   r10, r10, r11\n\t"
+        "cmp   r10, #64\n\t"
+        "bgt   9f\n\t"
+        "str   r11, [lr, #136]\n\t"      // n
+        "add   r2, r1, #1\n\t"
+        "strd  r0, r2, [lr, #16]\n\t"    // the next row's spans and dy
+        "ldrd  r10, r11, [lr, #32]\n\t"
+        "mla   r11, r1, r11, r10\n\t"
+        "ldrd  r0, r2, [lr, #40]\n\t"
+        "mla   r10, r1, r2, r0\n\t"
+        "add   r11, r11, r9, lsl #1\n\t" // the depths' and the pixels' ends
+        "add   r10, r10, r9, lsl #1\n\t"
+        "sub   r9, r8, r9\n\t"
+        "lsl   r9, r9, #1\n\t"           // -2n
+        "ldrd  r0, r2, [lr, #48]\n\t"
+        "mla   r0, r1, r2, r0\n\t"
+        "mla   r0, r8, r4, r0\n\t"       // the depth at c0
+        // from_anchor, r1 = dy, r3 = dx: L·v, |v|², n·v into the row's run,
+        "ldrd  r2, r4, [lr, #128]\n\t"   // lva, lv_y
+        "mla   r2, r1, r4, r2\n\t"
+        "ldr   r4, [lr, #168]\n\t"       // lv1
+        "mla   r2, r3, r4, r2\n\t"
+        "str   r2, [lr, #164]\n\t"
+        "add   r12, lr, #88\n\t"
+        "ldm   r12, {r2, r4-r7}\n\t"     // vv0a, vvy, vv_yy, vv1a, vv_xy
+        "mla   r4, r1, r5, r4\n\t"
+        "mla   r2, r1, r4, r2\n\t"
+        "mla   r6, r1, r7, r6\n\t"
+        "ldr   r5, [lr, #148]\n\t"       // vv2
+        "mla   r7, r3, r5, r6\n\t"
+        "mla   r2, r3, r7, r2\n\t"
+        "mla   r7, r3, r5, r7\n\t"
+        "strd  r2, r7, [lr, #140]\n\t"
+        "add   r12, lr, #108\n\t"
+        "ldm   r12, {r2, r4-r7}\n\t"     // nv0a, nvy, nv_yy, nv1a, nv_xy
+        "mla   r4, r1, r5, r4\n\t"
+        "mla   r2, r1, r4, r2\n\t"
+        "mla   r6, r1, r7, r6\n\t"
+        "ldr   r5, [lr, #160]\n\t"       // nv2
+        "mla   r7, r3, r5, r6\n\t"
+        "mla   r2, r3, r7, r2\n\t"
+        "mla   r7, r3, r5, r7\n\t"
+        "strd  r2, r7, [lr, #152]\n\t"
+        // and n·L, |n|² as the free walk's.
+        "ldrd  r2, r8, [lr, #76]\n\t"    // a, a_y
+        "mla   r2, r1, r8, r2\n\t"
+        "ldr   r8, [lr, #8]\n\t"         // da
+        "mla   r12, r3, r8, r2\n\t"
+        "ldrd  r2, r8, [lr, #60]\n\t"    // nny, nn_yy
+        "mla   r2, r1, r8, r2\n\t"
+        "ldr   r8, [lr, #56]\n\t"        // nn0
+        "mla   r2, r1, r2, r8\n\t"
+        "ldrd  r4, r5, [lr, #68]\n\t"    // nn1, nn_xy
+        "mla   r1, r1, r5, r4\n\t"
+        "ldr   r8, [lr, #84]\n\t"        // nn2
+        "mla   r1, r3, r8, r1\n\t"
+        "mla   r2, r3, r1, r2\n\t"
+        "mla   r1, r3, r8, r1\n\t"
+        "add   r1, r1, r8\n\t"
+        "rsb   r8, r1, #0\n\t"
+        "rsb   r1, r2, #0x40000000\n\t"
+        "mov   r2, r8\n\t"
+        "mov   r3, r12\n\t"
+        "ldm   lr, {r4-r7}\n\t"
+        "mov   lr, r9\n"                 // next: the row's first pixel
+        "2:\n\t"
+        "ldrh  r12, [r11, r9]\n\t"
+        "ubfx  r8, r0, #14, #16\n\t"
+        "cmp   r8, r12\n\t"
+        "bhs   3f\n\t"
+        "strh  r8, [r11, r9]\n\t"
+        "smull r8, r12, r1, r1\n\t"
+        "add   r12, r12, r12, lsl #1\n\t"
+        "add   r12, r12, r1\n\t"
+        "add   r12, r12, #0x80000000\n\t" // the coarse inverse root
+        "cmp   r9, lr\n\t"
+        "bge   6f\n\t"                   // a pixel to test
+        "umull r8, r12, r3, r12\n"
+        "4:\n\t"
+        "add   r12, r12, #8192\n\t"
+        "lsr   r12, r12, #19\n\t"
+        "ldrh  r12, [r7, r12, lsl #1]\n\t"
+        "strh  r12, [r10, r9]\n"
+        "3:\n\t"
+        "add   r0, r0, r4\n\t"
+        "add   r1, r1, r2\n\t"
+        "sub   r2, r2, r5\n\t"
+        "add   r3, r3, r6\n\t"
+        "adds  r9, r9, #2\n\t"
+        "bne   2b\n\t"
+        "b     1b\n"
+        "5:\n\t"                          // an empty row
+        "add   r1, r1, #1\n\t"
+        "strd  r0, r1, [lr, #16]\n\t"
+        "b     1b\n"
+        "9:\n\t"
+        "add   sp, sp, #4\n\t"
+        "pop   {r4-r11, pc}\n"
+        // The test (r12 the coarse root).
+        "6:\n\t"
+        "push  {r0-r3}\n\t"
+        "ldr   r4, [sp, #16]\n\t"        // the block
+        "rsb   r0, r1, #0x40000000\n\t"  // |n|²
+        "umull r2, r1, r12, r12\n\t"     // refine_ndl: a Newton step
+        "umull r2, r1, r0, r1\n\t"
+        "rsb   r1, r1, #0x30000000\n\t"
+        "umull r2, r1, r12, r1\n\t"
+        "lsr   r2, r2, #29\n\t"
+        "orr   r12, r2, r1, lsl #3\n\t"  // the root
+        "umull r2, r6, r3, r12\n\t"
+        "lsr   r6, r6, #2\n\t"           // N·L, 27 fraction bits, at most 1
+        "cmp   r6, #0x08000000\n\t"
+        "it    hi\n\t"
+        "movhi r6, #0x08000000\n\t"
+        "ldrd  r0, r1, [r4, #172]\n\t"   // floors, mask
+        "add   r2, r6, #2048\n\t"
+        "and   r1, r1, r2, lsr #17\n\t"
+        "ldr   r5, [r0, r1, lsl #2]\n\t" // the bound
+        "ldr   r7, [r4, #136]\n\t"
+        "add   r7, r7, r9, asr #1\n\t"   // i
+        "ldrd  r0, r1, [r4, #152]\n\t"   // n·v
+        "ldr   r2, [r4, #160]\n\t"
+        "mla   r1, r7, r2, r1\n\t"
+        "mla   r0, r7, r1, r0\n\t"
+        "lsr   r12, r12, #1\n\t"
+        "smull r1, r0, r0, r12\n\t"
+        "smull r1, r0, r6, r0\n\t"
+        "lsr   r1, r1, #24\n\t"
+        "orr   r0, r1, r0, lsl #8\n\t"
+        "ldrd  r1, r2, [r4, #164]\n\t"   // L·v
+        "mla   r1, r7, r2, r1\n\t"
+        "sub   r8, r0, r1\n\t"           // s
+        "ldrd  r0, r1, [r4, #140]\n\t"   // |v|²
+        "ldr   r2, [r4, #148]\n\t"
+        "mla   r1, r7, r2, r1\n\t"
+        "mla   r12, r7, r1, r0\n\t"
+        "cmp   r8, #0\n\t"
+        "ble   7f\n\t"
+        "umull r0, r1, r8, r8\n\t"
+        "lsl   r2, r5, #4\n\t"
+        "umull r2, r3, r2, r12\n\t"
+        "cmp   r0, r2\n\t"
+        "sbcs  r3, r1, r3\n\t"
+        "bcc   8f\n\t"
+        "add   r0, r10, r9\n\t"          // may show: highlight(p, N·L, s, |v|²)
+        "add   r1, r4, #184\n\t"
+        "stm   r1, {r0, r6, r8, r12}\n\t"
+        "mov   r0, r4\n\t"
+        "ldr   r12, [r4, #204]\n\t"
+        "blx   r12\n\t"
+        "add   lr, r9, #2\n\t"
+        "cmp   r0, #0\n\t"
+        "beq   11f\n\t"
+        "pop   {r0-r3}\n\t"              // stored
+        "ldm   r4, {r4-r7}\n\t"
+        "b     3b\n"
+        "8:\n\t"                          // below the bound: a skip unless only the entry's floor failed
+        "ldr   r2, [r4, #180]\n\t"
+        "cmp   r5, r2\n\t"
+        "beq   7f\n\t"
+        "lsl   r2, r2, #4\n\t"
+        "umull r2, r3, r2, r12\n\t"
+        "cmp   r0, r2\n\t"
+        "sbcs  r3, r1, r3\n\t"
+        "add   lr, r9, #2\n\t"
+        "bcs   11f\n"
+        "7:\n\t"
+        "add   r1, r4, #192\n\t"
+        "stm   r1, {r8, r12}\n\t"
+        "mov   r0, r4\n\t"
+        "ldr   r12, [r4, #208]\n\t"
+        "blx   r12\n\t"
+        "add   lr, r9, #2\n\t"
+        "add   lr, lr, r0, lsl #1\n"
+        "11:\n\t"                         // the entry of the refined N·L
+        "lsl   r12, r6, #2\n\t"
+        "pop   {r0-r3}\n\t"
+        "ldm   r4, {r4-r7}\n\t"
+        "b     4b\n\t");
+}
+
 }  // namespace glint::detail
 
 #endif
