@@ -257,6 +257,7 @@ std::vector<std::uint8_t> draw_phong(const sim::Scene& scene, bool moved_to_view
             ro.normal_matrix = NormalMatrix{{{q2_30::one(), {}, {}}, {{}, q2_30::one(), {}}, {{}, {}, q2_30::one()}}};
             ro.eye = nullptr;  // (the culling's eye: derived from the identity pose)
             ro.unit_flags = nullptr;  // (the flags are the mesh's: render() forms them for the moved normals)
+            ro.face_clusters = nullptr;  // (likewise the clusters, made from the unmoved face normals)
         }
         std::vector<VertexScratch> scratch(pos.size());
         render(ro, ps.projection, ps.lights, RenderTarget<Rgb565>{{frame.data(), ps.width, ps.height, ps.width * Rgb565::bytes}, depth.data()},

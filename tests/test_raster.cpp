@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "glint/detail/span_sse2.hpp"
+#include "glint/face_clusters.hpp"
 #include "glint/geometry.hpp"
 #include "glint/raster.hpp"
 #include "glint/render.hpp"
@@ -864,6 +865,162 @@ TEST(Culling, MeshWithoutFaceNormalsCullsTheSameFaces) {
         EXPECT_GT(with.size(), 20u) << i;
         EXPECT_LT(with.size(), 80u) << i;
     }
+}
+
+// A UV sphere (sim's uv_sphere order: the north cap, the rings' quads as two triangles, the south cap), radius
+// r in q16_16 units, with its face normals.
+struct SphereMesh {
+    std::vector<Vec3<q16_16>> pos;
+    std::vector<std::uint16_t> index;
+    std::vector<Vec3<q2_30>> faces;
+    MeshView view() const {
+        MeshView m{pos.data(), static_cast<std::uint16_t>(pos.size()), index.data(), static_cast<std::uint16_t>(index.size() / 3)};
+        m.face_normals = faces.data();
+        return m;
+    }
+};
+SphereMesh sphere_mesh(int slices, int stacks, double r) {
+    SphereMesh s;
+    auto q = [&](double x) { return q16_16::from_raw(static_cast<std::int32_t>(std::lround(x * r))); };
+    s.pos.push_back({q(0), q(1), q(0)});
+    for (int i = 1; i < stacks; ++i)
+        for (int j = 0; j < slices; ++j) {
+            const double th = M_PI * i / stacks, ph = 2 * M_PI * j / slices;
+            s.pos.push_back({q(std::sin(th) * std::cos(ph)), q(std::cos(th)), q(-std::sin(th) * std::sin(ph))});
+        }
+    s.pos.push_back({q(0), q(-1), q(0)});
+    auto ring = [&](int i, int j) { return static_cast<std::uint16_t>(1 + (i - 1) * slices + j % slices); };
+    const auto south = static_cast<std::uint16_t>(s.pos.size() - 1);
+    for (int j = 0; j < slices; ++j) s.index.insert(s.index.end(), {0, ring(1, j), ring(1, j + 1)});
+    for (int i = 1; i + 1 < stacks; ++i)
+        for (int j = 0; j < slices; ++j) s.index.insert(s.index.end(), {ring(i, j), ring(i + 1, j), ring(i + 1, j + 1), ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    for (int j = 0; j < slices; ++j) s.index.insert(s.index.end(), {ring(stacks - 1, j), south, ring(stacks - 1, j + 1)});
+    for (std::size_t t = 0; t < s.index.size() / 3; ++t)
+        s.faces.push_back(detail::face_normal(s.pos[s.index[3 * t]], s.pos[s.index[3 * t + 1]], s.pos[s.index[3 * t + 2]]));
+    return s;
+}
+
+// The face clusters (face_clusters.hpp) cull a cluster only where faces() finds none of its faces facing the
+// eye: random eyes (points, mirrored points and directions, near the mesh and far, of every magnitude
+// ObjectEye holds) against a sphere in the benchmark's order, a sphere of huge coordinates, and random soups
+// of triangles (whose clusters are incoherent). And on the sphere seen as the benchmark sees it, most of the
+// back faces go by clusters (the point of them): measured and printed.
+TEST(Culling, FaceClustersCullOnlyBackFaces) {
+    std::mt19937 rng(41);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<SphereMesh> meshes = {sphere_mesh(32, 32, 65536), sphere_mesh(13, 7, 65536.0 * 16000)};
+    for (int m = 0; m < 3; ++m) {  // soups: random triangles, some small and clustered, some spanning the cloud
+        SphereMesh soup;
+        for (int t = 0; t < 200; ++t) {
+            const double c[3] = {u(rng), u(rng), u(rng)}, size = t % 2 == 0 ? 0.05 : 1;
+            for (int k = 0; k < 3; ++k) {
+                soup.pos.push_back({q16_16::from_raw(static_cast<std::int32_t>((c[0] + size * u(rng)) * 65536 * (m + 1))),
+                                    q16_16::from_raw(static_cast<std::int32_t>((c[1] + size * u(rng)) * 65536 * (m + 1))),
+                                    q16_16::from_raw(static_cast<std::int32_t>((c[2] + size * u(rng)) * 65536 * (m + 1)))});
+                soup.index.push_back(static_cast<std::uint16_t>(3 * t + k));
+            }
+            soup.faces.push_back(detail::face_normal(soup.pos[3 * static_cast<std::size_t>(t)], soup.pos[3 * static_cast<std::size_t>(t) + 1],
+                                                     soup.pos[3 * static_cast<std::size_t>(t) + 2]));
+        }
+        meshes.push_back(std::move(soup));
+    }
+    long culled = 0, culled_faces = 0, clusters_seen = 0;
+    for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
+        const MeshView mesh = meshes[mi].view();
+        std::vector<FaceCluster> clusters(face_cluster_count(mesh.triangle_count));
+        face_clusters(mesh, clusters.data());
+        for (int i = 0; i < 4000; ++i) {
+            ObjectEye e;
+            e.corner = i % 3 - 1;
+            const double scale = std::ldexp(1.0, 10 + static_cast<int>(rng() % 20));  // 2^10 .. 2^29
+            for (auto& x : e.v) x = static_cast<std::int32_t>(u(rng) * scale);
+            const ClusterEye ce(e);
+            for (std::uint32_t t0 = 0; t0 < mesh.triangle_count; t0 += cluster_triangles) {
+                ++clusters_seen;
+                if (!ce.turned_away(clusters[t0 / cluster_triangles])) continue;
+                ++culled;
+                for (std::uint32_t t = t0; t < mesh.triangle_count && t < t0 + cluster_triangles; ++t) {
+                    const Vec3<q2_30>& n = mesh.face_normals[t];
+                    ASSERT_FALSE(e.faces(n.x.raw, n.y.raw, n.z.raw, mesh.corner_position(t, 0))) << "mesh " << mi << " eye " << i << " face " << t;
+                    ++culled_faces;
+                }
+            }
+        }
+    }
+    EXPECT_GT(culled, clusters_seen / 10);  // (the bound is not vacuous)
+    // The benchmark's view: the unit sphere from 1.55 away (object_eye of the turntable's poses).
+    const SphereMesh& sphere = meshes[0];
+    const MeshView mesh = sphere.view();
+    std::vector<FaceCluster> clusters(face_cluster_count(mesh.triangle_count));
+    face_clusters(mesh, clusters.data());
+    int back = 0, by_clusters = 0;
+    for (int f = 0; f < 8; ++f) {
+        const double a = 2 * f * M_PI / 180, b = 20 * M_PI / 180;
+        Affine pose;  // Rx(b)·Ry(a), then 1.55 away along -z
+        const double ry[3][3] = {{std::cos(a), 0, std::sin(a)}, {0, 1, 0}, {-std::sin(a), 0, std::cos(a)}};
+        const double rx[3][3] = {{1, 0, 0}, {0, std::cos(b), -std::sin(b)}, {0, std::sin(b), std::cos(b)}};
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) {
+                double x = 0;
+                for (int k = 0; k < 3; ++k) x += rx[r][k] * ry[k][c];
+                pose.m[r][c] = q16_16::from_raw(static_cast<std::int32_t>(std::lround(x * 65536)));
+            }
+        pose.t = {q16_16::from_raw(0), q16_16::from_raw(0), q16_16::from_raw(static_cast<std::int32_t>(-1.55 * 65536))};
+        const ObjectEye e = object_eye(pose, true);
+        const ClusterEye ce(e);
+        for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
+            const Vec3<q2_30>& n = mesh.face_normals[t];
+            back += !e.faces(n.x.raw, n.y.raw, n.z.raw, mesh.corner_position(t, 0));
+            by_clusters += ce.turned_away(clusters[t / cluster_triangles]);
+        }
+    }
+    std::printf("face clusters: %ld of %ld random clusters culled (%ld faces); the benchmark sphere: %d of its %d back faces by clusters\n",
+                culled, clusters_seen, culled_faces, by_clusters, back);
+    EXPECT_GT(by_clusters * 10, back * 7);  // most of them
+}
+
+// Drawing with the mesh's face clusters hands on the same triangles as drawing without: the sphere under
+// random poses (perspective, orthographic, mirrored), whole and in bands (the bands noted by the first).
+TEST(Culling, FaceClustersDrawTheSameTriangles) {
+    std::mt19937 rng(43);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const SphereMesh sphere = sphere_mesh(24, 16, 65536);
+    const MeshView mesh = sphere.view();
+    std::vector<FaceCluster> clusters(face_cluster_count(mesh.triangle_count));
+    face_clusters(mesh, clusters.data());
+    std::size_t drawn_total = 0;
+    for (int i = 0; i < 60; ++i) {
+        Affine a;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) a.m[r][c] = q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536));
+        a.t = {q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536)), q16_16::from_raw(static_cast<std::int32_t>(u(rng) * 65536)),
+               q16_16::from_raw(static_cast<std::int32_t>((u(rng) - 5) * 65536))};
+        Projection proj;
+        proj.perspective = i % 2 == 0;
+        const ObjectEye eye = object_eye(a, proj.perspective);
+        auto drawn = [&](const FaceCluster* c, int row_begin, int row_end, TriangleBands* bands, bool ready, std::vector<VertexScratch>& scratch) {
+            std::vector<std::uint32_t> ts;
+            for_each_screen_triangle(mesh, a, proj, true, false, 64, 48, scratch.data(),
+                                     [&](std::uint32_t t, const Vec3<q2_30>&, const ClipVertex* const (&)[3], const ScreenVertex (&)[3]) {
+                                         if (ts.empty() || ts.back() != t) ts.push_back(t);
+                                     },
+                                     ready, row_begin, row_end, bands, &eye, c);
+            return ts;
+        };
+        std::vector<VertexScratch> s1(sphere.pos.size()), s2(sphere.pos.size());
+        std::vector<TriangleBands> b1(mesh.triangle_count), b2(mesh.triangle_count);
+        const auto with = drawn(clusters.data(), 0, 24, b1.data(), false, s1), without = drawn(nullptr, 0, 24, b2.data(), false, s2);
+        EXPECT_EQ(with, without) << i;
+        drawn_total += with.size();
+        const auto with_later = drawn(clusters.data(), 24, 48, b1.data(), true, s1), without_later = drawn(nullptr, 24, 48, b2.data(), true, s2);
+        EXPECT_EQ(with_later, without_later) << i;
+        drawn_total += with_later.size();
+        for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
+            EXPECT_EQ(b1[t].first, b2[t].first) << i << " " << t;
+            EXPECT_EQ(b1[t].last, b2[t].last) << i << " " << t;
+        }
+    }
+    EXPECT_GT(drawn_total, 60u * 50);  // (faces were drawn: some 100 of the 384 per pose)
 }
 
 // A front face nearly edge-on can come out reversed once its vertices are snapped to sub-pixels (the face

@@ -164,6 +164,11 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
     if (opt.depth_buffer) feat.depth_test = true;
     feat.gouraud_ramp = std::any_of(ps.objects.begin(), ps.objects.end(), [](const detail::PreparedObject& o) { return o.has_ramp && o.core_shading() == glint::Shading::gouraud; });
     feat.phong_ramp = std::any_of(ps.objects.begin(), ps.objects.end(), [](const detail::PreparedObject& o) { return o.has_ramp && o.core_shading() == glint::Shading::phong; });
+    // Face clusters (face_clusters.hpp) for a culled mesh of 64 triangles or more: below that the clusters' test
+    // and its data would cost a small image more than the face tests it saves.
+    feat.cluster_culling = opt.clusters && std::any_of(ps.objects.begin(), ps.objects.end(), [](const detail::PreparedObject& o) {
+        return o.desc->cull_backfaces && o.view().triangle_count >= 8 * glint::cluster_triangles;
+    });
     const std::string& n = opt.name;
     std::ostringstream h;
     h << std::boolalpha;
@@ -239,7 +244,7 @@ std::string bake_header(const Scene& scene_file, const BakeOptions& opt) {
       << ", .phong = " << feat.phong << ",\n                                             .depth_test = " << feat.depth_test
       << ", .perspective_correct = " << feat.perspective_correct << ", .clipping = " << feat.clipping
       << ", .wide_triangles = " << feat.wide_triangles << ",\n                                             .normalize_normals = " << feat.normalize_normals
-      << ", .phong_directional = " << feat.phong_directional << ", .gouraud_ramp = " << feat.gouraud_ramp << ", .phong_ramp = " << feat.phong_ramp << ", .derive_culling = false};\n";
+      << ", .phong_directional = " << feat.phong_directional << ", .gouraud_ramp = " << feat.gouraud_ramp << ", .phong_ramp = " << feat.phong_ramp << ", .derive_culling = false,\n                                             .cluster_culling = " << feat.cluster_culling << "};\n";
     const Projection& p = ps.projection;
     h << "    static constexpr glint::Projection projection{" << p.perspective << ", " << lit(p.sx) << ", " << lit(p.sy)
       << ",\n                                                " << lit(p.near) << ", " << lit(p.far) << "};\n";

@@ -110,6 +110,7 @@ RenderObject PreparedObject::render_object() const {
     ro.cull_backfaces = desc->cull_backfaces;
     ro.perspective_correct = desc->perspective_correct;
     ro.unit_flags = unit_flags.empty() ? nullptr : unit_flags.data();
+    ro.face_clusters = face_clusters.empty() ? nullptr : face_clusters.data();
     return ro;
 }
 
@@ -227,6 +228,11 @@ PreparedScene prepare(const Scene& scene, const RenderOptions& options) {
         if (o.shading == Shading::phong) {
             o.unit_flags.resize(unit_flags_bytes(o.view().triangle_count));
             unit_flags(o.view(), o.unit_flags.data());
+        }
+        // Culled: the face clusters (glint/face_clusters.hpp), as a baked scene has them from the compiler.
+        if (o.desc->cull_backfaces) {
+            o.face_clusters.resize(face_cluster_count(o.view().triangle_count));
+            face_clusters(o.view(), o.face_clusters.data());
         }
 
         // Model: scale, rotate x, y, z, translate; then the turntable spin about world y and the tilt about x.

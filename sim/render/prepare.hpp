@@ -46,6 +46,7 @@ struct PreparedObject {
     };
     mutable std::vector<Ramp> ramps;
     std::vector<std::uint8_t> unit_flags;  // Phong with normals: unit_flags(view()) (glint/unit_flags.hpp), else empty
+    std::vector<FaceCluster> face_clusters;  // culled: face_clusters(view()) (glint/face_clusters.hpp), else empty
     MeshView view() const;
     glint::Shading core_shading() const;
     RenderObject render_object() const;  // what glint::render draws, without a colour ramp

@@ -281,6 +281,8 @@ int main(int argc, char** argv) {
     std::string bake_shading;
     bool bake_depth = false;
     bake->add_flag("--depth-buffer", bake_depth, "keep the z-buffer even where the scene needs none (a single convex culled object)");
+    bool bake_no_clusters = false;
+    bake->add_flag("--no-clusters", bake_no_clusters, "no face clusters (a smaller image: each back face tested on its own)");
     bake->add_option("--shading", bake_shading, "override every object's shading")->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     bake->add_option("--name", bake_name, "name of the C++ struct")->check([](const std::string& s) {
         bool ok = !s.empty() && (std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_');
@@ -331,6 +333,7 @@ int main(int argc, char** argv) {
             opt.source = bake_scene;
             if (!bake_shading.empty()) opt.shading = shading_names().at(bake_shading);
             opt.depth_buffer = bake_depth;
+            opt.clusters = !bake_no_clusters;
             const std::string text = glint::sim::bake_header(glint::sim::load_scene(bake_scene), opt);
             const std::string tmp = bake_out + ".tmp";
             {

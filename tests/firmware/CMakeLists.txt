@@ -9,9 +9,12 @@ set(scenes "")
 set(baked_headers "")
 # Variants of the full scene, each with one feature removed: the image loses that feature's code and data.
 set(variants firmware_full_no_spot firmware_full_no_specular firmware_full_no_attenuation)
+# (The minimal image without face clusters: the smallest, each back face tested on its own.)
+set(bake_flags_firmware_minimal --no-clusters)
 foreach(scene firmware_minimal firmware_full ${variants})
   add_custom_command(OUTPUT ${baked_dir}/${scene}.hpp
                      COMMAND glint-sim bake ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml -o ${baked_dir}/${scene}.hpp --frames 4 --name ${scene}
+                             ${bake_flags_${scene}}
                      DEPENDS glint-sim ${PROJECT_SOURCE_DIR}/sim/scenes/${scene}.toml
                      COMMENT "Baking ${scene}.toml for firmware")
   list(APPEND baked_headers ${baked_dir}/${scene}.hpp)

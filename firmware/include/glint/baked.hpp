@@ -11,13 +11,15 @@
 //   - render_baked() draws one frame with glint::render<features>: the same code the host runs with all
 //     features, specialised to what the scene uses. The caller owns and clears the frame and depth buffers.
 //   - What render() would otherwise form at run time is made by the compiler, for the objects that use it:
-//     colour ramps and highlight floors (ramp.hpp), Phong's unit flags (unit_flags.hpp).
+//     colour ramps and highlight floors (ramp.hpp), Phong's unit flags (unit_flags.hpp), the face clusters
+//     back faces are culled by (face_clusters.hpp).
 #pragma once
 
 #include <cstdint>
 #include <type_traits>
 #include <utility>
 
+#include "glint/face_clusters.hpp"
 #include "glint/features.hpp"
 #include "glint/detail/fill.hpp"
 #include "glint/render.hpp"
@@ -111,6 +113,24 @@ struct BakedUnitFlagsOf {
     }
 };
 
+// The face clusters (face_clusters.hpp) of the culled objects, made by the compiler: 20 bytes per eight
+// triangles. (A baked object that is culled carries its face normals, which they are made from.)
+template <typename Scene>
+constexpr bool baked_has_clusters(std::size_t i) {
+    const BakedObject& o = Scene::objects[i];
+    return Scene::features.cluster_culling && o.cull_backfaces;
+}
+template <typename Scene, std::size_t I>
+inline constexpr FaceClusters<face_cluster_count(Scene::objects[I].mesh.triangle_count)> baked_clusters =
+    make_face_clusters<face_cluster_count(Scene::objects[I].mesh.triangle_count)>(Scene::objects[I].mesh);
+struct BakedClustersOf {
+    template <typename Scene, std::size_t I>
+    static constexpr const FaceCluster* of() {
+        if constexpr (baked_has_clusters<Scene>(I)) return baked_clusters<Scene, I>.c;
+        else return nullptr;
+    }
+};
+
 // Object i's entry of what Of::of<Scene, I>() gives each object I (its data made by the compiler, or null):
 // one constant table, indexed at run time.
 template <typename Of, typename Scene, std::size_t... I>
@@ -142,6 +162,7 @@ constexpr RenderObject baked_object(int i, int f) {
         ro.highlight_floors = baked_each<BakedFloorsOf, Scene>(i);
     if constexpr (Scene::features.phong && Scene::features.phong_directional)
         ro.unit_flags = baked_each<BakedUnitFlagsOf, Scene>(i);
+    if constexpr (Scene::features.cluster_culling) ro.face_clusters = baked_each<BakedClustersOf, Scene>(i);
     return ro;
 }
 }  // namespace detail

@@ -43,6 +43,8 @@ struct Features {
                                       // or its mesh lacks it: the object-space eye (object_eye) and the face
                                       // planes (from the corners); off: the baker supplies both (baked poses
                                       // carry the eye, culled meshes their face normals), neither compiled in
+    bool cluster_culling = true;      // back faces culled a cluster of eight at a time where the object gives its
+                                      // mesh's clusters (face_clusters.hpp); off: no clusters, each face tested
 
     constexpr bool specular() const { return phong_specular || blinn_specular; }
     friend constexpr bool operator==(const Features&, const Features&) = default;

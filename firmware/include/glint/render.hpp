@@ -39,6 +39,7 @@
 #include "glint/detail/phong_rows_asm.hpp"
 #include "glint/detail/span_asm.hpp"
 #include "glint/detail/span_sse2.hpp"
+#include "glint/face_clusters.hpp"
 #include "glint/features.hpp"
 #include "glint/fixed.hpp"
 #include "glint/geometry.hpp"
@@ -79,6 +80,9 @@ struct RenderObject {
     // Phong: unit_flags(mesh) (unit_flags.hpp), which render() then reads instead of forming them per
     // triangle; null: formed.
     const std::uint8_t* unit_flags = nullptr;
+    // Back-face culling: face_clusters(mesh) (face_clusters.hpp), one test per cluster of faces first; null: each
+    // face tested. (Needs the mesh's face normals, which it is made from.)
+    const FaceCluster* face_clusters = nullptr;
     Shading shading = Shading::gouraud;
     bool cull_backfaces = true;
     bool perspective_correct = false;
@@ -438,6 +442,17 @@ struct PhongSpans {
                 // Rows of one run each from the anchor, by a walk of their own (unit_rows) until one is not.
                 // (Not on ARMv6-M, where the pixel's emulated product then crowds its eight registers: M0+
                 // bench_phong +4 %.)
+                // Where the assembly walks them (rows_asm), also the rows runs() would anchor: a row of one run that
+                // is not within the anchor's reach (or the chunk's first, with none) becomes the anchor's row, as
+                // runs() would make it, and unit_rows' first (M3 bench_phong -4 k).
+                if constexpr (asm_rows<Lit, Close>) {
+                    const int c0 = spans[i][0], c1 = spans[i][1];
+                    if (steps->rows && c0 < c1 && c1 - c0 <= static_cast<int>(steps->length) &&
+                        (!an.set || !Model::Anchor::reaches(c0 - an.c, row + i - an.row, c1 - c0))) {
+                        typename Model::Run run;
+                        start_anchor(run, an, c0, row + i);
+                    }
+                }
                 if (an.set) {
                     const int j = unit_rows<Spec, Lit, Close>(row, i, n, spans, za, dz, dy[0], z, z_stride, an);
                     za += static_cast<std::uint32_t>(j - i) * dy[0];
@@ -522,6 +537,13 @@ struct PhongSpans {
         }
         return n;
     }
+    // Whether unit_rows<Spec, Lit, Close> walks by the assembly (where the frame and the ramp are aligned).
+    template <bool Lit, bool Close>
+#if defined(GLINT_PHONG_ROWS_ASM)
+    static constexpr bool asm_rows = Lit && Close && std::is_same_v<Format, Rgb565>;
+#else
+    static constexpr bool asm_rows = false;
+#endif
 #if defined(GLINT_PHONG_ROWS_ASM)
     // unit_rows<Spec, true, true> by the assembly (detail/phong_rows_asm.hpp): its block from the anchor, rows
     // first.. (line: row first's pixel of column 0); returns the first row it did not draw.
@@ -823,7 +845,7 @@ template <Features F = all_features, typename Fn, typename Bands = std::nullptr_
 constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& model_view, const Projection& proj, bool cull_backfaces,
                                         bool need_face_normal, int width, int height, VertexScratch* scratch, Fn&& fn,
                                         bool vertices_ready = false, int row_begin = 0, int row_end = 1 << 20, Bands bands = nullptr,
-                                        const ObjectEye* given_eye = nullptr) {
+                                        const ObjectEye* given_eye = nullptr, const FaceCluster* clusters = nullptr) {
     constexpr bool with_bands = std::is_same_v<Bands, TriangleBands*>;
     static_assert(with_bands || std::is_same_v<Bands, std::nullptr_t>, "for_each_screen_triangle: bands is a TriangleBands*");
     const ObjectEye* eye = given_eye;
@@ -873,9 +895,31 @@ constexpr void for_each_screen_triangle(const MeshView& mesh, const Affine& mode
         read_bands = bands != nullptr && vertices_ready;
         note_bands = bands != nullptr && !vertices_ready;
     }
+    // Clusters of faces turned away skipped whole (face_clusters.hpp): the same faces drawn. (Not where the
+    // bands are read: the first band noted every culled face.)
+    [[maybe_unused]] const bool by_clusters = F.cluster_culling && cull && clusters != nullptr && mesh.face_normals != nullptr && !read_bands;
+    [[maybe_unused]] const ClusterEye cluster_eye = by_clusters ? ClusterEye(*eye) : ClusterEye();
+    [[maybe_unused]] std::uint32_t next_cluster = by_clusters ? 0 : mesh.triangle_count;  // the next cluster's first triangle
     for (std::uint32_t t = 0; t < mesh.triangle_count; ++t) {
         if constexpr (with_bands) {
-            if (read_bands && (bands[t].first > band_last || bands[t].last < band_first)) continue;
+            if (read_bands) {  // to the next triangle in the band (a loop of its own: its few values in registers)
+                while (t < mesh.triangle_count && (bands[t].first > band_last || bands[t].last < band_first)) ++t;
+                if (t == mesh.triangle_count) break;
+            }
+        }
+        if constexpr (F.cluster_culling) {
+            if (t == next_cluster) {
+                const std::uint32_t end = mesh.triangle_count - t < cluster_triangles ? mesh.triangle_count : t + cluster_triangles;
+                next_cluster = end;
+                if (cluster_eye.turned_away(clusters[t / cluster_triangles])) {
+                    if constexpr (with_bands) {
+                        if (note_bands)
+                            for (std::uint32_t u = t; u < end; ++u) bands[u] = {255, 0};  // in no band
+                    }
+                    t = end - 1;
+                    continue;
+                }
+            }
         }
         const std::uint16_t* const idx = &mesh.index[3 * t];
         if (cull) {
@@ -1297,7 +1341,7 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                 });
             }
         }
-    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands, obj.eye);
+    }, vertices_ready, target.row_begin, target.row_begin + target.frame.height, triangle_bands, obj.eye, obj.face_clusters);
 }
 
 }  // namespace glint

@@ -20,6 +20,7 @@ struct BakeOptions {
     std::string source;                 // how the header names its scene file (default: scene.source)
     std::optional<Shading> shading;     // override every object's shading
     bool depth_buffer = false;          // keep the z-buffer even where the scene needs none (for comparisons)
+    bool clusters = true;               // face clusters for culled meshes of 64 triangles or more (face_clusters.hpp)
 };
 
 // What the scene uses: light kinds, attenuation, specular models, shading modes, perspective correction, and
