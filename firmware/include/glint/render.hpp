@@ -597,9 +597,14 @@ struct PhongSpans {
             job.floor_mask = floor_mask;
             job.below = model.below;
             job.spans_object = this;
-            job.highlight = [](const detail::PhongViewRows* b) {
-                return static_cast<const PhongSpans*>(b->spans_object)->highlight(b->p, b->ndl, b->sv, b->vv);
-            };
+            job.seed = rsqrt_seed.v;
+            job.power = model.shininess;
+            job.half = model.shininess->shift == 0 ? 0u : 1u << (model.shininess->shift - 1);
+            for (std::size_t c = 0; c < 3; ++c) {
+                job.ambient[c] = model.ambient[c];
+                job.kd_ks[c][0] = model.term[0].kd[c];
+                job.kd_ks[c][1] = model.term[0].ks[c];
+            }
             job.skip = [](const detail::PhongViewRows* b) { return static_cast<const PhongSpans*>(b->spans_object)->skip(b->sv, b->vv); };
             detail::phong_view_rows_rgb565_asm(&job);
         } else {

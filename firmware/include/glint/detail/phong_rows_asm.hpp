@@ -22,6 +22,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "glint/power_table.hpp"
+
 #if defined(__GNUC__) && (defined(__ARM_ARCH_7M__) || defined(__ARM_ARCH_7EM__))
 #define GLINT_PHONG_ROWS_ASM 1
 
@@ -164,22 +166,32 @@ struct PhongViewRows {
     const std::uint32_t* floors;        // the highlight test's bound per entry (HighlightFloors), and its mask
     std::uint32_t floor_mask;
     std::uint32_t below;                // the model's bound
-    std::uint8_t* p;                    // the calls' arguments: the pixel, N·L (27 fraction bits), s, |v|²
-    std::uint32_t ndl;
-    std::int32_t sv;
+    std::int32_t sv;                    // the skip's arguments: s and |v|²
     std::uint32_t vv;
-    const void* spans_object;           // the PhongSpans the calls serve
-    bool (*highlight)(const PhongViewRows*);       // true: the pixel's colour stored
-    std::uint32_t (*skip)(const PhongViewRows*);   // the pixels after it the failed test rules out
+    const void* spans_object;           // the PhongSpans the skip serves
+    std::uint32_t (*skip)(const PhongViewRows*);  // the pixels after a failed test it rules out
+    // The highlight's colour (DirectionalPhong::run_power, run_colour, Rgb565::store): the root's seeds
+    // (rsqrt_seed), the power table and its rounding 2^(shift - 1) (0 for shift 0), per channel the ambient
+    // term with the rounding bias (47 fraction bits) and Ip·kd, Ip·ks (26).
+    const std::uint16_t* seed;
+    const PowerTable<>* power;
+    std::uint32_t half;
+    std::uint32_t unused;
+    std::uint64_t ambient[3];
+    std::uint32_t kd_ks[3][2];
 };
 static_assert(offsetof(PhongViewRows, spans) == 16 && offsetof(PhongViewRows, zA) == 32 && offsetof(PhongViewRows, nn0) == 56 &&
               offsetof(PhongViewRows, a) == 76 && offsetof(PhongViewRows, nn2) == 84 && offsetof(PhongViewRows, vv0a) == 88 &&
               offsetof(PhongViewRows, nv0a) == 108 && offsetof(PhongViewRows, lva) == 128 && offsetof(PhongViewRows, n) == 136 &&
               offsetof(PhongViewRows, vv0) == 140 && offsetof(PhongViewRows, nv0) == 152 && offsetof(PhongViewRows, lv0) == 164 &&
-              offsetof(PhongViewRows, floors) == 172 && offsetof(PhongViewRows, below) == 180 && offsetof(PhongViewRows, p) == 184 &&
-              offsetof(PhongViewRows, sv) == 192 && offsetof(PhongViewRows, spans_object) == 200 && offsetof(PhongViewRows, highlight) == 204 &&
-              offsetof(PhongViewRows, skip) == 208,
+              offsetof(PhongViewRows, floors) == 172 && offsetof(PhongViewRows, below) == 180 && offsetof(PhongViewRows, sv) == 184 &&
+              offsetof(PhongViewRows, spans_object) == 192 && offsetof(PhongViewRows, skip) == 196 && offsetof(PhongViewRows, seed) == 200 &&
+              offsetof(PhongViewRows, power) == 204 && offsetof(PhongViewRows, half) == 208 && offsetof(PhongViewRows, ambient) == 216 &&
+              offsetof(PhongViewRows, kd_ks) == 240,
               "phong_view_rows_rgb565_asm: the block's layout");
+static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_end) == 4 && offsetof(PowerTable<>, shift) == 8 &&
+              offsetof(PowerTable<>, entry) == 10 && PowerTable<>::pos_frac == 24,
+              "phong_view_rows_rgb565_asm: the power table's layout");
 
 // unit_rows<true, true, true>: the free walk's rows and pixels, and at each pixel from the run's next to test on
 // (`next`: PhongSpans::tested) the highlight's test as unit_rows makes it: N·L refined by a Newton step
@@ -356,16 +368,90 @@ static_assert(offsetof(PhongViewRows, spans) == 16 && offsetof(PhongViewRows, zA
         "cmp   r0, r2\n\t"
         "sbcs  r3, r1, r3\n\t"
         "bcc   8f\n\t"
-        "add   r0, r10, r9\n\t"          // may show: highlight(p, N·L, s, |v|²)
-        "add   r1, r4, #184\n\t"
-        "stm   r1, {r0, r6, r8, r12}\n\t"
-        "mov   r0, r4\n\t"
-        "ldr   r12, [r4, #204]\n\t"
-        "blx   r12\n\t"
-        "add   lr, r9, #2\n\t"
-        "cmp   r0, #0\n\t"
+        // May show: R·V = s / |v| (run_rv: rsqrt31 of |v|² shifted by an even 2h into [2^30, 2^32), two Newton steps),
+        "add   lr, r9, #2\n\t"          // (next: the pixel after this one)
+        "clz   r0, r12\n\t"
+        "bic   r0, r0, #1\n\t"
+        "lsl   r2, r12, r0\n\t"        // m
+        "lsr   r1, r0, #1\n\t"         // h
+        "ldr   r3, [r4, #200]\n\t"
+        "lsr   r5, r2, #26\n\t"
+        "sub   r5, r5, #16\n\t"
+        "ldrh  r5, [r3, r5, lsl #1]\n\t"
+        "lsl   r5, r5, #15\n\t"        // the seed
+        "umull r0, r3, r5, r5\n\t"
+        "umull r0, r3, r2, r3\n\t"
+        "rsb   r3, r3, #0x30000000\n\t"
+        "umull r0, r3, r5, r3\n\t"
+        "lsr   r0, r0, #29\n\t"
+        "orr   r5, r0, r3, lsl #3\n\t"
+        "umull r0, r3, r5, r5\n\t"
+        "umull r0, r3, r2, r3\n\t"
+        "rsb   r3, r3, #0x30000000\n\t"
+        "umull r0, r3, r5, r3\n\t"
+        "lsr   r0, r0, #29\n\t"
+        "orr   r5, r0, r3, lsl #3\n\t"  // 2^46 / |v| (shifted)
+        "umull r0, r3, r8, r5\n\t"
+        "lsl   r3, r3, r1\n\t"
+        "lsr   r3, r3, #2\n\t"         // R·V, 26 fraction bits
+        // x^n from the power table (PowerTable::operator() at x = min(R·V, 1) in q2_30),
+        "cmp   r3, #0x04000000\n\t"
+        "it    cs\n\t"
+        "movcs r3, #0x04000000\n\t"
+        "lsls  r3, r3, #4\n\t"
+        "beq   11f\n\t"                // (x = 0: none)
+        "ldr   r5, [r4, #204]\n\t"     // the table
+        "rsb   r3, r3, #0x40000000\n\t" // t = 1 - x (at x = 1, position 0: entry[0])
+        "ldr   r0, [r4, #208]\n\t"
+        "add   r3, r3, r0\n\t"
+        "ldrh  r0, [r5, #8]\n\t"
+        "lsr   r3, r3, r0\n\t"         // tk
+        "ldr   r0, [r5, #4]\n\t"
+        "cmp   r3, r0\n\t"
+        "bhs   11f\n\t"                // past the window: none
+        "ldr   r0, [r5]\n\t"
+        "mul   r3, r3, r0\n\t"         // the position, 24 fraction bits
+        "lsr   r0, r3, #24\n\t"
+        "ubfx  r3, r3, #8, #16\n\t"    // the weight of entry[i + 1]
+        "add   r0, r5, r0, lsl #1\n\t"
+        "ldrh  r2, [r0, #10]\n\t"
+        "ldrh  r0, [r0, #12]\n\t"
+        "sub   r0, r2, r0\n\t"
+        "mul   r0, r0, r3\n\t"
+        "add   r0, r0, #0x8000\n\t"
+        "sub   r0, r2, r0, lsr #16\n\t"
+        "uxth  r0, r0\n\t"
+        "lsls  r0, r0, #6\n\t"         // x^n, 21 fraction bits
         "beq   11f\n\t"
-        "pop   {r0-r3}\n\t"              // stored
+        // and the colour (run_colour: per channel ambient + Ip·kd·(N·L) + Ip·ks·x^n, the high word) in RGB565:
+        // round(min(c, 1)·31) is the level round(c·31) saturated at 31 (c below 2^23: no overflow).
+        "add   r6, r6, #32\n\t"
+        "lsr   r6, r6, #6\n\t"         // N·L, 21 fraction bits
+        "ldrd  r2, r3, [r4, #216]\n\t"
+        "ldrd  r5, r7, [r4, #240]\n\t"
+        "umlal r2, r3, r5, r6\n\t"
+        "umlal r2, r3, r7, r0\n\t"     // red
+        "ldrd  r2, r8, [r4, #224]\n\t"
+        "ldrd  r5, r7, [r4, #248]\n\t"
+        "umlal r2, r8, r5, r6\n\t"
+        "umlal r2, r8, r7, r0\n\t"     // green
+        "ldrd  r2, r12, [r4, #232]\n\t"
+        "ldrd  r5, r7, [r4, #256]\n\t"
+        "umlal r2, r12, r5, r6\n\t"
+        "umlal r2, r12, r7, r0\n\t"    // blue
+        "rsb   r3, r3, r3, lsl #5\n\t"
+        "add   r3, r3, #16384\n\t"
+        "usat  r3, #5, r3, asr #15\n\t"
+        "rsb   r8, r8, r8, lsl #6\n\t"
+        "add   r8, r8, #16384\n\t"
+        "usat  r8, #6, r8, asr #15\n\t"
+        "rsb   r12, r12, r12, lsl #5\n\t"
+        "add   r12, r12, #16384\n\t"
+        "usat  r12, #5, r12, asr #15\n\t"
+        "orr   r12, r12, r8, lsl #5\n\t"
+        "orr   r12, r12, r3, lsl #11\n\t"
+        "strh  r12, [r10, r9]\n\t"
+        "pop   {r0-r3}\n\t"
         "ldm   r4, {r4-r7}\n\t"
         "b     3b\n"
         "8:\n\t"                          // below the bound: a skip unless only the entry's floor failed
@@ -379,10 +465,10 @@ static_assert(offsetof(PhongViewRows, spans) == 16 && offsetof(PhongViewRows, zA
         "add   lr, r9, #2\n\t"
         "bcs   11f\n"
         "7:\n\t"
-        "add   r1, r4, #192\n\t"
+        "add   r1, r4, #184\n\t"
         "stm   r1, {r8, r12}\n\t"
         "mov   r0, r4\n\t"
-        "ldr   r12, [r4, #208]\n\t"
+        "ldr   r12, [r4, #196]\n\t"
         "blx   r12\n\t"
         "add   lr, r9, #2\n\t"
         "add   lr, lr, r0, lsl #1\n"
