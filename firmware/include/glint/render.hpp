@@ -596,7 +596,9 @@ struct PhongSpans {
             job.floors = floors;
             job.floor_mask = floor_mask;
             job.below = model.below;
-            job.spans_object = this;
+            job.r0_margin = model.r0_margin;
+            job.lip = st.lip;
+            job.fine_seed = fine_rsqrt_seed.v;
             job.seed = rsqrt_seed.v;
             job.power = model.shininess;
             job.half = model.shininess->shift == 0 ? 0u : 1u << (model.shininess->shift - 1);
@@ -605,7 +607,6 @@ struct PhongSpans {
                 job.kd_ks[c][0] = model.term[0].kd[c];
                 job.kd_ks[c][1] = model.term[0].ks[c];
             }
-            job.skip = [](const detail::PhongViewRows* b) { return static_cast<const PhongSpans*>(b->spans_object)->skip(b->sv, b->vv); };
             detail::phong_view_rows_rgb565_asm(&job);
         } else {
             detail::phong_free_rows_rgb565_asm(&job);

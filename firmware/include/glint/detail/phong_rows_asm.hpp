@@ -166,10 +166,11 @@ struct PhongViewRows {
     const std::uint32_t* floors;        // the highlight test's bound per entry (HighlightFloors), and its mask
     std::uint32_t floor_mask;
     std::uint32_t below;                // the model's bound
-    std::int32_t sv;                    // the skip's arguments: s and |v|²
-    std::uint32_t vv;
-    const void* spans_object;           // the PhongSpans the skip serves
-    std::uint32_t (*skip)(const PhongViewRows*);  // the pixels after a failed test it rules out
+    // The skip (DirectionalPhong::run_skip, long runs): r0 less 2^-10, the triangle's lip (0: no skip), the fine
+    // seeds (fine_rsqrt_seed).
+    std::uint32_t r0_margin, lip;
+    const std::uint16_t* fine_seed;
+    std::uint32_t unused0;
     // The highlight's colour (DirectionalPhong::run_power, run_colour, Rgb565::store): the root's seeds
     // (rsqrt_seed), the power table and its rounding 2^(shift - 1) (0 for shift 0), per channel the ambient
     // term with the rounding bias (47 fraction bits) and Ip·kd, Ip·ks (26).
@@ -184,8 +185,8 @@ static_assert(offsetof(PhongViewRows, spans) == 16 && offsetof(PhongViewRows, zA
               offsetof(PhongViewRows, a) == 76 && offsetof(PhongViewRows, nn2) == 84 && offsetof(PhongViewRows, vv0a) == 88 &&
               offsetof(PhongViewRows, nv0a) == 108 && offsetof(PhongViewRows, lva) == 128 && offsetof(PhongViewRows, n) == 136 &&
               offsetof(PhongViewRows, vv0) == 140 && offsetof(PhongViewRows, nv0) == 152 && offsetof(PhongViewRows, lv0) == 164 &&
-              offsetof(PhongViewRows, floors) == 172 && offsetof(PhongViewRows, below) == 180 && offsetof(PhongViewRows, sv) == 184 &&
-              offsetof(PhongViewRows, spans_object) == 192 && offsetof(PhongViewRows, skip) == 196 && offsetof(PhongViewRows, seed) == 200 &&
+              offsetof(PhongViewRows, floors) == 172 && offsetof(PhongViewRows, below) == 180 && offsetof(PhongViewRows, r0_margin) == 184 &&
+              offsetof(PhongViewRows, lip) == 188 && offsetof(PhongViewRows, fine_seed) == 192 && offsetof(PhongViewRows, seed) == 200 &&
               offsetof(PhongViewRows, power) == 204 && offsetof(PhongViewRows, half) == 208 && offsetof(PhongViewRows, ambient) == 216 &&
               offsetof(PhongViewRows, kd_ks) == 240,
               "phong_view_rows_rgb565_asm: the block's layout");
@@ -464,14 +465,43 @@ static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_en
         "sbcs  r3, r1, r3\n\t"
         "add   lr, r9, #2\n\t"
         "bcs   11f\n"
+        // The skip (run_skip): R·V from the coarse root (rsqrt31_coarse: the fine seed, one Newton step), 0 where s
+        // is not positive; the pixels after this one that r0_margin - R·V rules out at lip per pixel, at most 63.
         "7:\n\t"
-        "add   r1, r4, #184\n\t"
-        "stm   r1, {r8, r12}\n\t"
-        "mov   r0, r4\n\t"
-        "ldr   r12, [r4, #196]\n\t"
-        "blx   r12\n\t"
         "add   lr, r9, #2\n\t"
-        "add   lr, lr, r0, lsl #1\n"
+        "ldr   r0, [r4, #188]\n\t"     // lip (0: none)
+        "cmp   r0, #0\n\t"
+        "beq   11f\n\t"
+        "movs  r3, #0\n\t"
+        "cmp   r8, #0\n\t"
+        "ble   12f\n\t"
+        "clz   r1, r12\n\t"
+        "bic   r1, r1, #1\n\t"
+        "lsl   r2, r12, r1\n\t"
+        "lsr   r1, r1, #1\n\t"
+        "ldr   r3, [r4, #192]\n\t"
+        "lsr   r5, r2, #23\n\t"
+        "sub   r5, r5, #128\n\t"
+        "ldrh  r5, [r3, r5, lsl #1]\n\t"
+        "lsl   r5, r5, #15\n\t"
+        "umull r3, r7, r5, r5\n\t"
+        "umull r3, r7, r2, r7\n\t"
+        "rsb   r7, r7, #0x30000000\n\t"
+        "umull r3, r7, r5, r7\n\t"
+        "lsr   r3, r3, #29\n\t"
+        "orr   r5, r3, r7, lsl #3\n\t"
+        "umull r3, r7, r8, r5\n\t"
+        "lsl   r7, r7, r1\n\t"
+        "lsr   r3, r7, #2\n"            // R·V
+        "12:\n\t"
+        "ldr   r2, [r4, #184]\n\t"     // r0_margin
+        "subs  r2, r2, r3\n\t"
+        "bls   11f\n\t"
+        "udiv  r2, r2, r0\n\t"
+        "cmp   r2, #63\n\t"
+        "it    hi\n\t"
+        "movhi r2, #63\n\t"
+        "add   lr, lr, r2, lsl #1\n"
         "11:\n\t"                         // the entry of the refined N·L
         "lsl   r12, r6, #2\n\t"
         "pop   {r0-r3}\n\t"
