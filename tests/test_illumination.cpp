@@ -477,8 +477,7 @@ TEST(Illumination, RunsFromAnAnchorKeepTheLongRunsBounds) {
         ASSERT_TRUE(st.rows);
         // The anchor at (0, 0); the run from (dx, dy), its len pixels within m <= 63.
         Model::Anchor an{};
-        Model::Run first{};
-        model.start_anchor(first, an, st, n, p, 0, 0);
+        model.start_anchor(an, st, n, p, 0, 0);
         const int dy = static_cast<int>(rng() % 16), len = 1 + static_cast<int>(rng() % static_cast<unsigned>(64 - dy));
         const int room = 63 - dy, dx = -room + static_cast<int>(rng() % static_cast<unsigned>(2 * room - (len - 1) + 1));
         Model::Run run{};

@@ -545,10 +545,9 @@ struct DirectionalPhong {
         st.nv_xy = round_down(dot64(st.gn, st.gvy) + dot64(st.gny, st.gv), 31);
         st.lv_y = round_down(dot64(term[0].l, st.gvy), 31);
     }
-    // start_run() at pixel (c, row) into the anchor's run, r a copy of it.
-    constexpr void start_anchor(Run& r, Anchor& an, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3], int c, int row) const {
+    // start_run() at pixel (c, row) into the anchor's run (an.at: the run from that pixel).
+    constexpr void start_anchor(Anchor& an, const RunSteps& st, const std::int32_t (&n)[3], const std::int32_t (&p)[3], int c, int row) const {
         start_run(an.at, st, n, p);
-        r = an.at;
         an.set = true;
         an.c = c;
         an.row = row;

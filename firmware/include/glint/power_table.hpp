@@ -79,6 +79,9 @@ constexpr PowerTable<Intervals> make_power_table(double n) {
         const double t = (static_cast<double>(i) * 16777216.0 / scale) * static_cast<double>(std::uint64_t{1} << shift) / two30;
         const double v = ct::pow1m(t, n) * 32768.0;
         tab.entry[i] = static_cast<std::uint16_t>(v + 0.5);
+        // Never above the entry before (x^n falls with t; the rounding of v could only break that by a unit
+        // where two values are within its error): the interpolation then stays between its two entries.
+        if (i > 0 && tab.entry[i] > tab.entry[i - 1]) tab.entry[i] = tab.entry[i - 1];
     }
     return tab;
 }

@@ -449,8 +449,7 @@ struct PhongSpans {
                     const int c0 = spans[i][0], c1 = spans[i][1];
                     if (steps->rows && c0 < c1 && c1 - c0 <= static_cast<int>(steps->length) &&
                         (!an.set || !Model::Anchor::reaches(c0 - an.c, row + i - an.row, c1 - c0))) {
-                        typename Model::Run run;
-                        start_anchor(run, an, c0, row + i);
+                        start_anchor(an, c0, row + i);
                     }
                 }
                 if (an.set) {
@@ -658,7 +657,10 @@ struct PhongSpans {
                     started = Model::Anchor::reaches(dx, dy, len);
                     if (started) Model::template from_anchor<Spec>(run, *an, st, dx, dy);
                 }
-                if (!started) start_anchor(run, *an, c, row);
+                if (!started) {
+                    start_anchor(*an, c, row);
+                    run = an->at;
+                }
             } else {
                 start_run(run, c, row);
             }
@@ -775,10 +777,10 @@ struct PhongSpans {
     }
     [[gnu::noinline]] constexpr void start_run_call(typename Model::Run& run, int c, int row) const { start_run_here(run, c, row); }
     // start_run() with the run made the anchor (once or so per chunk: a call of its own).
-    [[gnu::noinline]] constexpr void start_anchor(typename Model::Run& run, typename Model::Anchor& an, int c, int row) const {
+    [[gnu::noinline]] constexpr void start_anchor(typename Model::Anchor& an, int c, int row) const {
         std::int32_t n[3], q[3] = {};
         run_vectors(c, row, n, q);
-        model.start_anchor(run, an, *steps, n, q, c, row);
+        model.start_anchor(an, *steps, n, q, c, row);
     }
     [[gnu::always_inline]] constexpr void start_run_here(typename Model::Run& run, int c, int row) const {
         std::int32_t n[3], q[3] = {};
@@ -1226,19 +1228,19 @@ constexpr void render(const RenderObject& obj, const Projection& proj, const Lig
                     if (box.area_signed == 0) return;  // draws nothing
                     if (box.narrow) {
                         std::int32_t values[6][3];
-                        std::int32_t p_max = 1;
+                        std::uint32_t p_bits = 1;  // the positions' magnitudes' OR (only its bit length is read)
                         for (int k = 0; k < 3; ++k) {
                             const detail::Corner ck = identity ? corner[k] : detail::blend_geometry(clip[k]->b, corner);
                             const std::int32_t v[6] = {ck.normal.x.raw, ck.normal.y.raw, ck.normal.z.raw,
                                                        ck.position.x.raw, ck.position.y.raw, ck.position.z.raw};
                             for (int a = 0; a < 6; ++a) values[a][k] = v[a];
-                            for (int a = 3; a < 6; ++a) p_max = detail::max3(p_max, v[a], ~v[a]);  // ~v = |v| - 1 for negative v
+                            for (int a = 3; a < 6; ++a) p_bits |= static_cast<std::uint32_t>(v[a] ^ (v[a] >> 31));  // (~v = |v| - 1 for negative v)
                         }
                         // Only the eye vector's direction matters: the position is read scaled by a power of
                         // two, up to 2^15 (more fraction bits), as far as keeps the corners below 2^30, and
                         // so the pixels' (between them) below 2^31, negated too.
                         using Planes = detail::AttributePlanes<6>;
-                        const int sp_bits = 30 - detail::bit_length(static_cast<std::uint32_t>(p_max));  // >= -1
+                        const int sp_bits = 30 - detail::bit_length(p_bits);  // >= -1
                         const int p_shift = Planes::frac - (sp_bits > Planes::frac ? Planes::frac : sp_bits);
                         // One light: runs of pixels (DirectionalPhong::Run), where the corners' normals are below
                         // sqrt(2) long (so |n|² stays below 2^31 units inside: it is convex); with a ramp and

@@ -51,7 +51,7 @@ static_assert(offsetof(PhongFreeRows, zA) == 16 && offsetof(PhongFreeRows, zaA) 
               offsetof(PhongFreeRows, ramp) == 84 && sizeof(void*) == 4,
               "phong_free_rows_rgb565_asm: the block's layout");
 
-// Registers in the pixel loop: r0 the depth accumulator, r1 e, r2 e's difference, r3 n·L, r4-r7 the constants
+// Registers in the pixel loop: r0 the depth accumulator, r2 e, r1 e's difference, r3 n·L, r4-r7 the constants
 // (dz, ddn, da, the ramp), r9 the byte index from -2n up to 0, r10 and r11 the ends of the pixels and the depths,
 // r8 and r12 temporaries; lr the block throughout.
 [[gnu::naked, gnu::noinline]] inline void phong_free_rows_rgb565_asm([[maybe_unused]] PhongFreeRows* rows) {
@@ -92,35 +92,33 @@ static_assert(offsetof(PhongFreeRows, zA) == 16 && offsetof(PhongFreeRows, zaA) 
         "mla   r0, r1, r2, r0\n\t"
         "mla   r0, r8, r4, r0\n\t"       // the depth at c0
         // from_anchor: r1 = dy, r3 = dx.
-        "ldrd  r2, r8, [lr, #60]\n\t"    // a, a_y
-        "mla   r2, r1, r8, r2\n\t"
-        "mla   r12, r3, r6, r2\n\t"      // n·L
         "ldrd  r2, r8, [lr, #44]\n\t"    // nny, nn_yy
         "mla   r2, r1, r8, r2\n\t"
         "ldr   r8, [lr, #40]\n\t"        // nn0
         "mla   r2, r1, r2, r8\n\t"       // |n|² at the row's dx = 0
-        "ldr   r8, [lr, #56]\n\t"        // nn_xy
-        "mul   r1, r1, r8\n\t"
-        "ldr   r8, [lr, #52]\n\t"        // nn1
-        "add   r1, r1, r8\n\t"           // its coefficient of dx
+        "ldrd  r8, r12, [lr, #52]\n\t"   // nn1, nn_xy
+        "mla   r12, r1, r12, r8\n\t"     // its coefficient of dx
         "ldr   r8, [lr, #68]\n\t"        // nn2
-        "mla   r1, r3, r8, r1\n\t"
-        "mla   r2, r3, r1, r2\n\t"       // |n|² at dx
-        "mla   r1, r3, r8, r1\n\t"       // the coefficient of i there
-        "add   r1, r1, r8\n\t"
-        "rsb   r8, r1, #0\n\t"           // e's difference: -(nn[1] + nn2)
-        "rsb   r1, r2, #0x40000000\n\t"  // e = 2^30 - |n|²
-        "mov   r2, r8\n\t"
-        "mov   r3, r12\n"
+        "mla   r12, r3, r8, r12\n\t"
+        "mla   r2, r3, r12, r2\n\t"      // |n|² at dx
+        "mla   r12, r3, r8, r12\n\t"     // the coefficient of i there
+        "add   r12, r12, r8\n\t"
+        "rsb   r2, r2, #0x40000000\n\t"  // e = 2^30 - |n|²
+        "ldr   r8, [lr, #64]\n\t"        // a_y
+        "mul   r8, r1, r8\n\t"
+        "ldr   r1, [lr, #60]\n\t"        // a
+        "add   r8, r8, r1\n\t"
+        "mla   r3, r3, r6, r8\n\t"       // n·L
+        "rsb   r1, r12, #0\n"             // e's difference: -(nn[1] + nn2)
         "2:\n\t"
         "ldrh  r12, [r11, r9]\n\t"
         "ubfx  r8, r0, #14, #16\n\t"
         "cmp   r8, r12\n\t"
         "bhs   3f\n\t"
         "strh  r8, [r11, r9]\n\t"
-        "smull r8, r12, r1, r1\n\t"      // e²
+        "smull r8, r12, r2, r2\n\t"      // e²
         "add   r12, r12, r12, lsl #1\n\t"
-        "add   r12, r12, r1\n\t"
+        "add   r12, r12, r2\n\t"
         "add   r12, r12, #0x80000000\n\t" // 2^31 + e + 3 e²: the inverse root
         "umull r8, r12, r3, r12\n\t"     // N·L, 29 fraction bits
         "add   r12, r12, #8192\n\t"
@@ -129,8 +127,8 @@ static_assert(offsetof(PhongFreeRows, zA) == 16 && offsetof(PhongFreeRows, zaA) 
         "strh  r12, [r10, r9]\n"
         "3:\n\t"
         "add   r0, r0, r4\n\t"
-        "add   r1, r1, r2\n\t"
-        "sub   r2, r2, r5\n\t"
+        "add   r2, r2, r1\n\t"
+        "sub   r1, r1, r5\n\t"
         "add   r3, r3, r6\n\t"
         "adds  r9, r9, #2\n\t"
         "bne   2b\n\t"
@@ -269,25 +267,23 @@ static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_en
         "mla   r7, r3, r5, r7\n\t"
         "strd  r2, r7, [lr, #152]\n\t"
         // and n·L, |n|² as the free walk's.
-        "ldrd  r2, r8, [lr, #76]\n\t"    // a, a_y
-        "mla   r2, r1, r8, r2\n\t"
-        "ldr   r8, [lr, #8]\n\t"         // da
-        "mla   r12, r3, r8, r2\n\t"
         "ldrd  r2, r8, [lr, #60]\n\t"    // nny, nn_yy
         "mla   r2, r1, r8, r2\n\t"
         "ldr   r8, [lr, #56]\n\t"        // nn0
         "mla   r2, r1, r2, r8\n\t"
         "ldrd  r4, r5, [lr, #68]\n\t"    // nn1, nn_xy
-        "mla   r1, r1, r5, r4\n\t"
+        "mla   r5, r1, r5, r4\n\t"
         "ldr   r8, [lr, #84]\n\t"        // nn2
-        "mla   r1, r3, r8, r1\n\t"
-        "mla   r2, r3, r1, r2\n\t"
-        "mla   r1, r3, r8, r1\n\t"
-        "add   r1, r1, r8\n\t"
-        "rsb   r8, r1, #0\n\t"
-        "rsb   r1, r2, #0x40000000\n\t"
-        "mov   r2, r8\n\t"
-        "mov   r3, r12\n\t"
+        "mla   r5, r3, r8, r5\n\t"
+        "mla   r2, r3, r5, r2\n\t"
+        "mla   r5, r3, r8, r5\n\t"
+        "add   r5, r5, r8\n\t"
+        "ldrd  r4, r6, [lr, #76]\n\t"    // a, a_y
+        "mla   r4, r1, r6, r4\n\t"
+        "ldr   r6, [lr, #8]\n\t"         // da
+        "mla   r3, r3, r6, r4\n\t"       // n·L
+        "rsb   r1, r2, #0x40000000\n\t"  // e
+        "rsb   r2, r5, #0\n\t"           // its difference
         "ldm   lr, {r4-r7}\n\t"
         "mov   lr, r9\n"                 // next: the row's first pixel
         "2:\n\t"
@@ -420,8 +416,7 @@ static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_en
         "sub   r0, r2, r0\n\t"
         "mul   r0, r0, r3\n\t"
         "add   r0, r0, #0x8000\n\t"
-        "sub   r0, r2, r0, lsr #16\n\t"
-        "uxth  r0, r0\n\t"
+        "sub   r0, r2, r0, lsr #16\n\t"   // (between the entries, as they do not increase: no UXTH needed)
         "lsls  r0, r0, #6\n\t"         // x^n, 21 fraction bits
         "beq   11f\n\t"
         // and the colour (run_colour: per channel ambient + Ip·kd·(N·L) + Ip·ks·x^n, the high word) in RGB565:
