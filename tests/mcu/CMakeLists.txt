@@ -34,6 +34,10 @@ set(configs
   "edges_ramp_phong:edges_ramp:phong:--depth-buffer:Phong through colour ramps, spans clipped and occluded (edges_ramp.toml)"
   "wide_phong:wide_phong:phong:--depth-buffer:Phong + specular, spans wider than a run and clipped (wide_phong.toml)")
 set(frames 2)
+# Issue 5's targets, instructions per frame of the whole frame (its M0 figures on the ARMv6-M image).
+set(target_cortex-m3_gouraud 1200000)
+set(target_cortex-m0plus_gouraud 2400000)
+set(target_cortex-m3_phong 2500000)
 # The header of the README's table; each test writes one row (mcu_bench.py).
 file(WRITE ${GLINT_REPORT_DIR}/mcu.0_header.txt
      "| core | configuration | drawn as | instructions per frame | each frame | checksum | RAM: colour + depth / image |\n"
@@ -98,7 +102,8 @@ foreach(cpu cortex-m3 cortex-m0plus)
                        --core "${core_${cpu}}" --config "${label}" --frame-kind "${kind}"
                        --report ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.txt --timeout 300
                        --csv ${GLINT_REPORT_DIR}/mcu.${cpu}.${name}${variant}.csv --cpu ${cpu} --name ${name}${variant}
-                       --band ${band} --depth ${depth} --baseline ${PROJECT_SOURCE_DIR}/tests/baseline/mcu.csv)
+                       --band ${band} --depth ${depth} --baseline ${PROJECT_SOURCE_DIR}/tests/baseline/mcu.csv
+                       --target 0${target_${cpu}_${name}${variant}})
       set_tests_properties(mcu.${cpu}.${name}${variant} PROPERTIES TIMEOUT 400)
     endforeach()
   endforeach()

@@ -3,7 +3,7 @@
 
     mcu_bench.py --qemu Q --elf IMAGE.elf --sim GLINT_SIM --scene S.toml --shading MODE
                  --core TEXT --config TEXT --frame-kind TEXT --report FILE [--nm NM] [--timeout S]
-                 [--csv FILE --cpu CPU --name NAME --band K --depth z|none] [--baseline FILE]
+                 [--csv FILE --cpu CPU --name NAME --band K --depth z|none] [--baseline FILE] [--target N]
 
 The image prints "frame <f> instructions <n>" per frame and "checksum <f> 0x<hash>" for its last frame. This
 asserts that the checksum equals `glint-sim render S.toml --shading MODE --frame f --checksum` (the host's
@@ -11,7 +11,8 @@ rendering of the same frame, byte for byte), and writes to FILE one row of a Mar
 per frame (mean and each frame), the checksum, the RAM of the frame buffers and of the whole image. With --csv
 it also writes the same run as a header and one CSV line (what `glint-sim report --mcu-reports` joins on:
 cpu, config, scene, shading, depth, band). With --baseline (tests/baseline/mcu.csv: cpu,config,instructions)
-the run fails when its mean instructions per frame exceed the baseline's by more than 5 %, or it has none.
+the run fails when its mean instructions per frame exceed the baseline's by more than 5 %, or it has none;
+with --target, when they exceed that figure (issue 5's targets: the exact count, not a timing).
 -icount shift=7: 128 ns of virtual time per instruction; SysTick at 40 ns counts 3.2 ticks per instruction.
 """
 import argparse
@@ -41,6 +42,7 @@ def main() -> int:
     ap.add_argument("--band", type=int, default=0, help="with --csv: rows per band, 0 for the whole frame")
     ap.add_argument("--depth", choices=["z", "none"], default="z", help="with --csv: the 16-bit z-buffer or none")
     ap.add_argument("--baseline", help="CSV of committed instruction counts (cpu,config,instructions): fail above 1.05 x")
+    ap.add_argument("--target", type=int, default=0, help="the issue's target in instructions per frame: fail above it (0: none)")
     a = ap.parse_args()
 
     cmd = [a.qemu, "-M", "mps2-an385", "-display", "none", "-monitor", "none", "-serial", "null", "-icount", "shift=7",
@@ -93,9 +95,17 @@ def main() -> int:
             f.write(f"{a.cpu},{a.name},{scene},{a.shading},{a.depth},{a.band},{mean:.0f},{len(counts)},"
                     f"{' '.join(str(c) for c in counts)},{device}\n")
         os.replace(a.csv + ".tmp", a.csv)
+    status = 0
+    if a.target:
+        verdict = f"{a.cpu} {a.name}: {mean:,.0f} instructions per frame, target {a.target:,}"
+        if mean > a.target:
+            print(f"FAIL: {verdict}: above it", file=sys.stderr)
+            status = 1
+        else:
+            print(f"target: {verdict}: met")
     if a.baseline:
-        return check_baseline(a.baseline, a.cpu, a.name, mean)
-    return 0
+        status = check_baseline(a.baseline, a.cpu, a.name, mean) or status
+    return status
 
 
 def check_baseline(path: str, cpu: str, name: str, mean: float) -> int:
