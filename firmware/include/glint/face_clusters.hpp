@@ -15,11 +15,13 @@
 //     for a direction), that is S = n·v + corner·s. For every face of the cluster n·v <= Σ_i axis_i·v_i +
 //     spread_i·|v_i| (in 2^16 units) and corner·s <= lead·2^32, so B = 2^16·Σ_i (axis_i·v_i + spread_i·|v_i|)
 //     + 2^32·lead bounds every S from above: B <= 0 leaves no face facing the eye (S <= 0 is a back face for
-//     faces(), whichever of its forms). The faces drawn are those drawn without clusters (test_geometry checks
-//     it against faces() for random eyes, and that the sphere's clusters do cull).
+//     faces(), whichever of its forms). The faces drawn are those drawn without clusters (test_raster checks
+//     it against faces() for random eyes and meshes, and that the sphere's clusters do cull). Face normals far
+//     from unit length (a spread beyond 16 bits) make a cluster that never culls.
 //   - Cost: 20 bytes per cluster (4,960 for the 1984-triangle benchmark sphere), made by the compiler for a
 //     baked scene with Features::cluster_culling (baked.hpp), once per mesh by the simulator; per cluster and
-//     frame six 32 x 32-bit products, on Cortex-M3 about the cost of one face's test.
+//     frame six 32 x 32-bit multiply-accumulates on Cortex-M3 (about 30 instructions, against some 45 for a
+//     face's test), twelve 32-bit products on ARMv6-M.
 #pragma once
 
 #include <cstddef>
@@ -57,7 +59,7 @@ constexpr void face_clusters(const MeshView& mesh, FaceCluster* out) {
         const std::int64_t d = std::int64_t{t1 - t0} << 16;  // the mean in q1_14, rounded half away from zero
         for (std::size_t i = 0; i < 3; ++i) {
             const std::int64_t q = sum[i] >= 0 ? (sum[i] + d / 2) / d : -((-sum[i] + d / 2) / d);
-            c.axis[i] = static_cast<std::int16_t>(q);  // (|q| <= 2^14: unit normals)
+            c.axis[i] = static_cast<std::int16_t>(q > 32767 ? 32767 : (q < -32767 ? -32767 : q));  // (|q| <= 2^14: unit normals)
         }
         std::int64_t far_s = INT64_MIN, near_s = INT64_MIN;  // the greatest -s and s
         std::int64_t most[3] = {};
@@ -75,9 +77,15 @@ constexpr void face_clusters(const MeshView& mesh, FaceCluster* out) {
             far_s = -s > far_s ? -s : far_s;
             near_s = s > near_s ? s : near_s;
         }
-        for (std::size_t i = 0; i < 3; ++i) c.spread[i] = static_cast<std::uint16_t>((most[i] + 65535) >> 16);  // (below 2^15 + 1)
+        bool wide = false;
+        for (std::size_t i = 0; i < 3; ++i) {
+            const std::int64_t up = (most[i] + 65535) >> 16;  // (below 2^15 + 1 for unit normals)
+            wide = wide || up > 65535;
+            c.spread[i] = static_cast<std::uint16_t>(up > 65535 ? 65535 : up);
+        }
         c.lead[0] = ceil32(far_s);
         c.lead[1] = ceil32(near_s);
+        if (wide) c = FaceCluster{{}, {65535, 65535, 65535}, {INT32_MAX, INT32_MAX}};  // never culls (see above)
     }
 }
 

@@ -343,7 +343,8 @@ struct RampSpans {
 // rasterizer hands over whole spans (span()), or with the depth test and a ramp under one light a chunk's
 // rows at once (rows(): the triangle's choices made once per chunk, M3 bench_phong -96 k; where the runs
 // are long, each run's polynomials from the chunk's anchor, DirectionalPhong::Anchor: M3 -57 k, M0+ -1.6 M;
-// a unit triangle's rows of one run each by a walk of their own, unit_rows, on cores with a 64-bit product);
+// a unit triangle's rows of one run each by a walk of their own, unit_rows, on cores with a 64-bit product,
+// on ARMv7-M in assembly for one lit at its corners and close to unit length: detail/phong_rows_asm.hpp);
 // the model's colour is a function of its own (it needs every register, the walk keeps its values and the
 // depth in its own): in the QEMU benchmark (tests/mcu, bench_phong on Cortex-M3) fewer instructions than a
 // fragment callback, than the model inlined into the walk, or than the depth test of a whole run first.

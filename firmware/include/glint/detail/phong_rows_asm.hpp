@@ -1,5 +1,6 @@
-// glint/detail/phong_rows_asm.hpp — the rows of a Phong triangle without a highlight, from its chunk's anchor,
-// in ARMv7-M assembly (render.hpp's PhongSpans::unit_rows for a triangle that is unit, lit and close, RGB565).
+// glint/detail/phong_rows_asm.hpp — the rows of a Phong triangle from its chunk's anchor, in ARMv7-M assembly
+// (render.hpp's PhongSpans::unit_rows for a triangle that is unit, lit and close, RGB565): without the view
+// (phong_free_rows_rgb565_asm) and with the highlight's test, colour and skip (phong_view_rows_rgb565_asm).
 //
 // Conventions
 //   - The same pixels as unit_rows' C++ walk, bit for bit (the QEMU benchmarks' checksums on Cortex-M3 equal the
@@ -7,10 +8,13 @@
 //     run from the anchor by DirectionalPhong::from_anchor's polynomials, every product and sum modulo 2^32 as
 //     there; per pixel the depth acc >> 14 as 16 bits, drawn when below the stored one, N·L with 29 fraction
 //     bits as hi(a, 2^31 + e + 3·hi(e, e)) (series_root<false, true>, e = 2^30 - |n|²), the ramp's entry
-//     (N·L + 2^13) >> 19 (PhongSpans::entry29) copied; then e, its difference, n·L and the depth step.
-//   - Why assembly: GCC 12 keeps the pixel loop's thirteen values in registers but spills the row's (the
-//     anchor's polynomials, the pointers, the checks): about 77 instructions per row in C++ against some 50
-//     here, where a chunk's rows hold about nine pixels each (tests/mcu/profile.py).
+//     (N·L + 2^13) >> 19 (PhongSpans::entry29) copied; then e, its difference, n·L and the depth step. With
+//     the view, the tests, the highlight's colour and the skip as DirectionalPhong and PhongSpans form them
+//     (below, each step named after its C++).
+//   - Why assembly: GCC 12 spills the rows' values (the anchor's polynomials, the pointers, the checks: about
+//     77 instructions per row in C++ against some 45 here, where a chunk's rows hold about nine pixels each),
+//     and with the view seven of the pixel loop's values per pixel, besides calling the highlight's colour and
+//     the skip (tests/mcu/profile.py).
 //   - Rows are walked from the block's `spans` until one is not this walk's (longer than a long run, or not
 //     within the anchor's reach: DirectionalPhong::Anchor::reaches) or the chunk ends; `spans` is left at that
 //     row, the only field the caller reads back.
@@ -143,8 +147,7 @@ static_assert(offsetof(PhongFreeRows, zA) == 16 && offsetof(PhongFreeRows, zaA) 
 
 // The block phong_view_rows_rgb565_asm reads and writes (offsets asserted below): phong_free_rows_rgb565_asm's
 // (the constants first here), the view's coefficients (|v|², n·v: as |n|²'s; L·v: lv + dy·lv_y + dx·lv1), the row's
-// run of them for the tests, and the calls for what the assembly leaves to C++ (the highlight's colour and the
-// pixels a failed test rules out: PhongSpans::highlight, skip), which read their arguments from the block.
+// run of them for the tests, what the tests, the skip and the highlight's colour read of the model.
 struct PhongViewRows {
     std::uint32_t dz, ddn, da;  // loaded at each row (the tests take their registers)
     const std::uint16_t* ramp;
@@ -195,11 +198,12 @@ static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_en
 // unit_rows<true, true, true>: the free walk's rows and pixels, and at each pixel from the run's next to test on
 // (`next`: PhongSpans::tested) the highlight's test as unit_rows makes it: N·L refined by a Newton step
 // (refine_ndl), its entry's floor, n·v, |v|² and L·v by Horner at i, s = ((N·L · hi(n·v, rn/2)) >> 24) - L·v,
-// may_show's s > 0 and s² >= 16·bound·|v|²; where it may show, the highlight's call; where not, the skip's call
-// unless only the entry's floor failed (s² >= 16·below·|v|²); a pixel without a stored highlight takes the entry
-// of the refined N·L. Registers in the pixel loop: the free walk's, with lr `next` as a byte index like r9's
-// (-2n + 2·next) and the block at [sp]; a test saves r0-r3 on the stack, takes r4-r8 and r12 and reloads the
-// constants after.
+// may_show's s > 0 and s² >= 16·bound·|v|²; where it may show, the highlight (PhongSpans::highlight: stored
+// unless the power table gives 0); where not, the skip (PhongSpans::skip) unless only the entry's floor failed
+// (s² >= 16·below·|v|²); a pixel without a stored highlight takes the entry of the refined N·L. Registers in
+// the pixel loop: r0 the depth accumulator, r1 e, r2 its difference, r3 n·L, lr `next` as a byte index like
+// r9's (-2n + 2·next), the rest as the free walk's, the block at [sp]; a test saves r0-r3 on the stack, takes
+// r4-r8 and r12 and reloads the constants after.
 [[gnu::naked, gnu::noinline]] inline void phong_view_rows_rgb565_asm([[maybe_unused]] PhongViewRows* rows) {
     asm volatile(
         "push  {r4-r11, lr}\n\t"
