@@ -339,10 +339,6 @@ static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_en
         "cmp   r6, #0x08000000\n\t"
         "it    hi\n\t"
         "movhi r6, #0x08000000\n\t"
-        "ldrd  r0, r1, [r4, #172]\n\t"   // floors, mask
-        "add   r2, r6, #2048\n\t"
-        "and   r1, r1, r2, lsr #17\n\t"
-        "ldr   r5, [r0, r1, lsl #2]\n\t" // the bound
         "ldr   r7, [r4, #136]\n\t"
         "add   r7, r7, r9, asr #1\n\t"   // i
         "ldrd  r0, r1, [r4, #152]\n\t"   // n·v
@@ -356,13 +352,16 @@ static_assert(offsetof(PowerTable<>, scale) == 0 && offsetof(PowerTable<>, tk_en
         "orr   r0, r1, r0, lsl #8\n\t"
         "ldrd  r1, r2, [r4, #164]\n\t"   // L·v
         "mla   r1, r7, r2, r1\n\t"
-        "sub   r8, r0, r1\n\t"           // s
+        "subs  r8, r0, r1\n\t"           // s
+        "ble   7f\n\t"                   // (not positive: the skip, without |v|² or the floor)
         "ldrd  r0, r1, [r4, #140]\n\t"   // |v|²
         "ldr   r2, [r4, #148]\n\t"
         "mla   r1, r7, r2, r1\n\t"
         "mla   r12, r7, r1, r0\n\t"
-        "cmp   r8, #0\n\t"
-        "ble   7f\n\t"
+        "ldrd  r0, r1, [r4, #172]\n\t"   // floors, mask
+        "add   r2, r6, #2048\n\t"
+        "and   r1, r1, r2, lsr #17\n\t"
+        "ldr   r5, [r0, r1, lsl #2]\n\t" // the bound: the floor of N·L's entry
         "umull r0, r1, r8, r8\n\t"
         "lsl   r2, r5, #4\n\t"
         "umull r2, r3, r2, r12\n\t"
