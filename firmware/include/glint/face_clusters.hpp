@@ -96,7 +96,9 @@ struct FaceClusters {
 };
 template <std::size_t N>
 constexpr FaceClusters<N> make_face_clusters(const MeshView& mesh) {
-    if (face_cluster_count(mesh.triangle_count) != N || mesh.face_normals == nullptr) detail::compile_time_error_invalid_parameter();
+    // (The mesh has face normals: a baked culled object carries them. Not compared with null here: in a constant
+    // expression GCC with -fsanitize=null cannot compare their address.)
+    if (face_cluster_count(mesh.triangle_count) != N) detail::compile_time_error_invalid_parameter();
     FaceClusters<N> f{};
     face_clusters(mesh, f.c);
     return f;
